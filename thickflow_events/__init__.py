@@ -1,0 +1,28 @@
+"""thickflow_events: exact event-driven solutions of the thick-flow sandpile equations.
+
+>>> from fractions import Fraction
+>>> import thickflow_events as tfe
+>>> model = tfe.ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2))
+>>> sim = tfe.Simulation(model, r0=1)
+>>> [ev.time for ev in sim.run_until(Fraction(30))]
+[Fraction(26, 3), Fraction(338, 15), Fraction(884, 33)]
+
+The physics lives in ``thickflow_events.laws``; the paper's closed forms, used only as an oracle
+by the tests, in ``thickflow_events.analytic``.
+"""
+
+from .engine import Event, EventKind, Simulation
+from .errors import UnsupportedRegimeError
+from .model import ThickFlow
+from .piecewise import PiecewiseLinear
+
+__all__ = [
+    "ThickFlow",
+    "Simulation",
+    "Event",
+    "EventKind",
+    "PiecewiseLinear",
+    "UnsupportedRegimeError",
+]
+
+__version__ = "0.1.0"

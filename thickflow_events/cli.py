@@ -1,0 +1,206 @@
+"""The ``thickflow`` command line.
+
+``thickflow run`` pours onto an empty floor with the parameters of the paper's figures
+(v = 3/10, v_u = 1, theta_f = 1/2, r0 = 1, so v/v_u = 0.3), prints the event table of the first
+10 periods in exact arithmetic, then a summary: the layer width lambda, the stall positions and the
+slope against the paper's eq. (12). Every number comes from the engine; the paper's closed forms
+(``thickflow_events.analytic``) appear only in the columns that compare with them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+from fractions import Fraction
+
+from . import analytic
+from .engine import EventKind, Simulation
+from .errors import UnsupportedRegimeError
+from .model import ThickFlow
+
+__all__ = ["main"]
+
+PAPER = {"v": Fraction(3, 10), "vu": Fraction(1), "theta": Fraction(1, 2), "r0": Fraction(1)}
+
+
+def _number(text: str):
+    """Parse '3/10', '2' or '0.3': exact when written as an integer or a fraction."""
+    try:
+        if any(c in text.lower() for c in ".e") and "/" not in text:
+            return float(text)
+        return Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a number; write a rational like 3/10 or a float like 0.3") from None
+
+
+def _show(value) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, Fraction):
+        return str(value)
+    return repr(value)
+
+
+def _approx(value) -> str:
+    return "-" if value is None else f"{float(value):.6g}"
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="thickflow", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command")
+    run = sub.add_parser("run", help="pour onto an empty floor and print the events and a summary")
+    run.add_argument("--v", type=_number, default=PAPER["v"], help="rolling speed v (default 3/10)")
+    run.add_argument("--vu", type=_number, default=PAPER["vu"], help="uphill speed v_u (default 1)")
+    run.add_argument("--theta", type=_number, default=PAPER["theta"], help="repose slope theta_f (default 1/2)")
+    run.add_argument("--r0", type=_number, default=PAPER["r0"], help="inflow thickness r0 (default 1)")
+    mode = run.add_mutually_exclusive_group()
+    mode.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
+                      help="exact rational arithmetic (the default for rational inputs)")
+    mode.add_argument("--float", dest="exact", action="store_const", const=False, help="float arithmetic")
+    span = run.add_mutually_exclusive_group()
+    span.add_argument("--periods", type=int, help="number of periods (two events each; default 10)")
+    span.add_argument("--events", type=int, help="number of events")
+    span.add_argument("--until", type=_number, help="run until this time")
+    run.add_argument("--format", choices=("table", "csv", "json"), default="table")
+    run.add_argument("-o", "--output", help="write to this file instead of standard output")
+    return p
+
+
+def _simulate(args):
+    model = ThickFlow(args.v, args.vu, args.theta, exact=args.exact)
+    sim = Simulation(model, r0=args.r0)
+    for name in ("periods", "events"):
+        value = getattr(args, name)
+        if value is not None and value < 1:
+            raise ValueError(f"--{name} must be a whole number >= 1 (got {value})")
+    rows = []
+    wall_slopes = []
+
+    def record(ev):
+        rows.append(ev)
+        if ev.kind is EventKind.UPHILL_AT_WALL:
+            wall_slopes.append(sim.profiles()[1].slope(model.zero, side="left"))
+
+    if args.until is not None:
+        until = model.number(args.until, "--until")
+        while sim.next_event_time() is not None and sim.next_event_time() <= until:
+            record(sim.step())
+        sim.run_until(until)
+    else:
+        n = args.events if args.events is not None else 2 * (args.periods or 10)
+        for _ in range(n):
+            record(sim.step())
+    return model, sim, rows, wall_slopes
+
+
+def _summary(model, sim, rows, wall_slopes, r0):
+    oracle = analytic.PouringSolution.from_model(model, r0)
+    stalls = [ev.x for ev in rows if ev.kind is not EventKind.UPHILL_AT_WALL]
+    widths = [a - b for a, b in zip([model.zero] + stalls, stalls)]
+    slopes = []
+    for m, slope in enumerate(wall_slopes, start=1):
+        paper = oracle.slope(m + 1)
+        slopes.append({"m": m + 1, "slope": slope, "eq12": paper, "equal": slope == paper})
+    return {
+        "time": sim.time,
+        "front": sim.front,
+        "mass": sim.mass(),
+        "layer_widths": widths,
+        "lambda_formula": oracle.layer_width,
+        "stall_positions": stalls,
+        "slopes": slopes,
+    }
+
+
+def _jsonable(value):
+    if isinstance(value, Fraction):
+        return str(value)
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, EventKind):
+        return value.value
+    return value
+
+
+def _event_dict(ev):
+    return {"n": ev.index, "kind": ev.kind.value, "time": ev.time, "x": ev.x,
+            "emitted": ev.emitted, "front_speed": ev.front_speed}
+
+
+def _render_table(model, rows, summary) -> str:
+    out = io.StringIO()
+    mode = "exact" if model.exact else "float"
+    out.write(f"thickflow run: v = {_show(model.v)}, v_u = {_show(model.v_u)}, "
+              f"theta_f = {_show(model.theta_f)}, {mode} arithmetic\n\n")
+    head = ("n", "kind", "time", "time ~", "x", "x ~", "emitted slope", "front speed")
+    table = [head] + [
+        (str(ev.index), ev.kind.value, _show(ev.time), _approx(ev.time), _show(ev.x), _approx(ev.x),
+         _show(ev.emitted), _show(ev.front_speed)) for ev in rows]
+    widths = [max(len(row[i]) for row in table) for i in range(len(head))]
+    for row in table:
+        out.write("  ".join(cell.rjust(w) for cell, w in zip(row, widths)).rstrip() + "\n")
+    s = summary
+    out.write("\nsummary\n")
+    out.write(f"  time {_show(s['time'])}, front at x = {_show(s['front'])}, mass {_show(s['mass'])}\n")
+    distinct = sorted(set(s["layer_widths"]), key=float)
+    out.write(f"  layer width lambda (spacing of the stalls): {', '.join(_show(w) for w in distinct)}"
+              f"   [(v + v_u) r0 / (v_u theta_f) = {_show(s['lambda_formula'])}]\n")
+    out.write(f"  stall positions x_m: {', '.join(_show(x) for x in s['stall_positions'])}\n")
+    out.write("  slope at the wall after each uphill arrival, against eq. (12):\n")
+    for row in s["slopes"]:
+        mark = "equal" if row["equal"] else f"differs by {_approx(row['slope'] - row['eq12'])}"
+        out.write(f"    m = {row['m']}: {_show(row['slope'])}   eq. (12): {_show(row['eq12'])}   {mark}\n")
+    return out.getvalue()
+
+
+def _render_csv(rows) -> str:
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["n", "kind", "time", "x", "emitted", "front_speed"])
+    for ev in rows:
+        d = _event_dict(ev)
+        w.writerow([_show(d[k]) if k not in ("n", "kind") else d[k] for k in d])
+    return out.getvalue()
+
+
+def _cmd_run(args) -> int:
+    model, sim, rows, wall_slopes = _simulate(args)
+    summary = _summary(model, sim, rows, wall_slopes, sim.r0())
+    if args.format == "table":
+        text = _render_table(model, rows, summary)
+    elif args.format == "csv":
+        text = _render_csv(rows)
+    else:
+        text = json.dumps(_jsonable({"events": [_event_dict(ev) for ev in rows], "summary": summary}),
+                          indent=1) + "\n"
+    if args.output:
+        with open(args.output, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``thickflow`` console script."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return _cmd_run(args)
+    except (ValueError, TypeError) as exc:
+        parser.exit(2, f"thickflow {args.command}: error: {exc}\n")
+    except UnsupportedRegimeError as exc:
+        parser.exit(3, f"thickflow {args.command}: unsupported: {exc}\n")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

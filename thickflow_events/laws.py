@@ -1,0 +1,137 @@
+"""The physics: every characteristic relation and boundary law, as pure functions.
+
+This module is the only place where the physics of MODEL.md is written. The engine calls these
+functions and never writes a formula of its own; ``thickflow_events.analytic`` (the paper's closed
+forms) is never used here.
+
+Conventions (MODEL.md sections 1-2): the domain is x <= 0, grains roll toward -x at speed v, and
+
+    r_t - v r_x = v_u (h_x - theta_f),    h_t = -v_u (h_x - theta_f)      where r > 0.
+
+Two families of characteristics carry the solution through a rolling zone:
+
+- uphill, speed +v_u: ``h = w(x - v_u t) + v_u theta_f t``; w is the uphill invariant;
+- downhill, speed -v: ``R = r + k h = u(x + v t) - c t``; u is the downhill invariant;
+
+with ``k = v_u / (v + v_u)`` and ``c = v k theta_f``. Each function takes the model first (any
+object with ``v``, ``v_u``, ``theta_f``, ``k`` and ``c``) and works in the model's number type.
+"""
+
+from __future__ import annotations
+
+from .errors import UnsupportedRegimeError
+
+__all__ = [
+    "coefficients",
+    "uphill_speed",
+    "downhill_speed",
+    "uphill_invariant",
+    "downhill_invariant",
+    "height_from_invariant",
+    "rolling_from_invariants",
+    "wall_emitted_slope",
+    "wall_invariant",
+    "front_regime_A_speed",
+    "front_regime_A_rate",
+    "front_regime_B_advances",
+    "front_regime_B_speed",
+    "front_emitted_slope",
+]
+
+
+# --- Section 2: the two families -------------------------------------------------------------
+
+def coefficients(v, v_u, theta_f):
+    """Return ``(k, c)`` with ``k = v_u / (v + v_u)`` and ``c = v k theta_f`` (MODEL.md 2)."""
+    k = v_u / (v + v_u)
+    return k, v * k * theta_f
+
+
+def uphill_speed(model):
+    """Speed of the uphill characteristics and of every break of h: ``+v_u`` (MODEL.md 2)."""
+    return model.v_u
+
+
+def downhill_speed(model):
+    """Speed of the downhill characteristics and of a break of r alone: ``-v`` (MODEL.md 2)."""
+    return -model.v
+
+
+def uphill_invariant(model, h, t):
+    """The value ``w = h - v_u theta_f t`` carried unchanged along an uphill line (MODEL.md 2)."""
+    return h - model.v_u * model.theta_f * t
+
+
+def downhill_invariant(model, r, h, t):
+    """The value ``u = r + k h + c t`` carried unchanged along a downhill line (MODEL.md 2)."""
+    return r + model.k * h + model.c * t
+
+
+def height_from_invariant(model, w, t):
+    """Static height from the uphill invariant: ``h = w + v_u theta_f t`` (MODEL.md 2)."""
+    return w + model.v_u * model.theta_f * t
+
+
+def rolling_from_invariants(model, u, h, t):
+    """Rolling thickness from the downhill invariant and the height: ``r = u - c t - k h``."""
+    return u - model.c * t - model.k * h
+
+
+# --- Section 3.1: the inflow wall at x = 0 ------------------------------------------------------
+
+def wall_emitted_slope(model, h_x, dr0_dt):
+    """Downhill slope the inflow wall emits (MODEL.md 3.1).
+
+    ``R_x = k theta_f + (k v_u / v)(theta_f - h_x) + r0'(t) / v``, where h_x is the uphill slope
+    arriving at the wall. It follows from r(0, t) = r0(t) and the downhill law R_t - v R_x = -c.
+    """
+    v, k, theta_f = model.v, model.k, model.theta_f
+    return k * theta_f + (k * model.v_u / v) * (theta_f - h_x) + dr0_dt / v
+
+
+def wall_invariant(model, r0, h_wall, t):
+    """Downhill invariant the wall emits: u = r0(t) + k h(0, t) + c t (MODEL.md 3.1)."""
+    return downhill_invariant(model, r0, h_wall, t)
+
+
+# --- Section 3.2: the front, with a static profile g ahead (slope g' <= theta_f) ----------------
+
+def front_regime_A_speed(model):
+    """A front in regime A (r jumps from r- > 0 to 0) moves at ``s = -v`` (MODEL.md 3.2)."""
+    return -model.v
+
+
+def front_regime_A_rate(model, g_slope):
+    """Rate of the jump r- behind a regime-A front: ``d r-/dt = -v k (theta_f - g')`` (MODEL.md 3.2)."""
+    return -model.v * model.k * (model.theta_f - g_slope)
+
+
+def front_regime_B_advances(model, R_x) -> bool:
+    """A regime-B front advances when the arriving downhill slope ``R_x > k theta_f`` (MODEL.md 3.2)."""
+    return R_x > model.k * model.theta_f
+
+
+def front_regime_B_speed(model, R_x, g_slope):
+    """Speed of an advancing regime-B front: ``s = v (k theta_f - R_x) / (R_x - k g')`` (MODEL.md 3.2).
+
+    The law holds for ``R_x > k theta_f``, where it gives a speed in (-v, 0); anything else raises
+    ``UnsupportedRegimeError``.
+    """
+    v, k, theta_f = model.v, model.k, model.theta_f
+    law = "advancing front, regime B (MODEL.md 3.2)"
+    if not R_x > k * theta_f:
+        raise UnsupportedRegimeError(
+            law=law, detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {k * theta_f}")
+    s = v * (k * theta_f - R_x) / (R_x - k * g_slope)
+    if not -v < s < 0:
+        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} outside (-v, 0)")
+    return s
+
+
+def front_emitted_slope(model, s, g_slope):
+    """Uphill slope an advancing front emits: ``h_x = (v_u theta_f - s g') / (v_u - s)`` (MODEL.md 3.2).
+
+    It follows from h being continuous at the front, for both advancing regimes.
+    """
+    v_u = model.v_u
+    return (v_u * model.theta_f - s * g_slope) / (v_u - s)

@@ -1,0 +1,73 @@
+"""The model's parameters: ``ThickFlow(v, v_u, theta_f)``.
+
+A ``ThickFlow`` is an immutable value. It fixes the run's number type once (see
+``thickflow_events.numbers``) and carries the derived constants of MODEL.md section 2,
+``k = v_u / (v + v_u)`` and ``c = v k theta_f``, computed by ``thickflow_events.laws``.
+"""
+
+from __future__ import annotations
+
+from . import laws
+from .numbers import EXACT, decide_mode, kind_of, positive, to_mode
+
+__all__ = ["ThickFlow"]
+
+
+class ThickFlow:
+    """Parameters of the thick-flow equations (MODEL.md section 1).
+
+    ``v``: speed of the rolling grains (downhill); ``v_u``: speed of the uphill characteristics;
+    ``theta_f``: the repose slope. All must be positive. ints and Fractions give an exact model,
+    floats a float model; ``exact=True`` or ``exact=False`` forces the choice.
+
+    >>> from fractions import Fraction
+    >>> m = ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2))
+    >>> m.exact, m.k, m.c
+    (True, Fraction(10, 13), Fraction(3, 26))
+    """
+
+    __slots__ = ("v", "v_u", "theta_f", "mode", "k", "c", "zero")
+
+    def __init__(self, v, v_u, theta_f, *, exact: bool | None = None):
+        raw = {"v": v, "v_u": v_u, "theta_f": theta_f}
+        for name, value in raw.items():
+            kind_of(value, name)
+            positive(value, name)
+        if exact not in (None, True, False):
+            raise TypeError(f"exact must be True, False or None (got {exact!r})")
+        mode = decide_mode(raw, exact)
+        vals = {name: to_mode(value, mode, name) for name, value in raw.items()}
+        k, c = laws.coefficients(vals["v"], vals["v_u"], vals["theta_f"])
+        for name, value in (*vals.items(), ("mode", mode), ("k", k), ("c", c),
+                            ("zero", to_mode(0, mode, "zero"))):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"ThickFlow is immutable; make a new one instead of setting {name}")
+
+    @property
+    def exact(self) -> bool:
+        """True when every number of a run with this model is a Fraction."""
+        return self.mode == EXACT
+
+    def number(self, value, name: str):
+        """Bring a user value into this model's number type (a float in exact mode raises TypeError)."""
+        return to_mode(value, self.mode, name)
+
+    def __eq__(self, other):
+        if not isinstance(other, ThickFlow):
+            return NotImplemented
+        return (self.v, self.v_u, self.theta_f, self.mode) == (other.v, other.v_u, other.theta_f, other.mode)
+
+    def __hash__(self):
+        return hash((self.v, self.v_u, self.theta_f, self.mode))
+
+    def __repr__(self):
+        return f"ThickFlow(v={self.v!r}, v_u={self.v_u!r}, theta_f={self.theta_f!r})"
+
+    def __reduce__(self):
+        return (_rebuild, (self.v, self.v_u, self.theta_f, self.exact))
+
+
+def _rebuild(v, v_u, theta_f, exact):
+    return ThickFlow(v, v_u, theta_f, exact=exact)
