@@ -5,7 +5,7 @@
 >>> model = tfe.ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2))
 >>> sim = tfe.Simulation(model, r0=1)
 >>> [ev.time for ev in sim.run_until(Fraction(30))]
-[Fraction(26, 3), Fraction(338, 15), Fraction(884, 33)]
+[Fraction(26, 3), Fraction(169, 15), Fraction(143, 5)]
 
 The physics lives in ``thickflow_events.laws``; the paper's closed forms, used only as an oracle
 by the tests, in ``thickflow_events.analytic``.

@@ -317,6 +317,16 @@ class Simulation:
         t = self.time if t is None else self._time_arg(t, "t")
         return self.model.v * self._inflow.integral(self.model.zero, t)
 
+    def breaks(self) -> dict:
+        """Positions now of the breaks in flight: ``{"uphill": [...], "downhill": [...]}``, each from the wall down.
+
+        Runtime complexity: O(n) in the number of live breaks.
+        """
+        t = self.time
+        up, down = self._uphill, self._downhill
+        return {"uphill": [up.x_of(q, t) for q in up.breaks],
+                "downhill": [down.x_of(q, t) for q in reversed(down.breaks)]}
+
     def zones(self) -> list:
         """The rolling intervals ``(x_low, x_high)`` now, from the lowest up."""
         return [(self.front, self.model.zero)]

@@ -1,0 +1,26 @@
+"""Shared test helpers: Hypothesis strategies for exact parameters, and a registered profile."""
+
+import os
+import sys
+from fractions import Fraction
+
+from hypothesis import HealthCheck, settings, strategies as st
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+settings.register_profile(
+    "default", deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile(
+    "thorough", deadline=None, max_examples=1000, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+
+def positive_rationals(lo=Fraction(1, 10), hi=Fraction(10), denominator=20):
+    """Positive rationals in [lo, hi] with small denominators (exact, never floats)."""
+    return st.fractions(min_value=lo, max_value=hi, max_denominator=denominator)
+
+
+@st.composite
+def paper_parameters(draw):
+    """(v, v_u, theta_f, r0) as positive rationals."""
+    return tuple(draw(positive_rationals()) for _ in range(4))
