@@ -27,7 +27,11 @@ PAPER = {"v": Fraction(3, 10), "vu": Fraction(1), "theta": Fraction(1, 2), "r0":
 
 
 def _number(text: str):
-    """Parse '3/10', '2' or '0.3': exact when written as an integer or a fraction."""
+    """Parse '3/10', '2' or '0.3': exact when written as an integer or a fraction.
+
+    >>> _number("3/10"), _number("2"), _number("0.3")
+    (Fraction(3, 10), Fraction(2, 1), 0.3)
+    """
     try:
         if any(c in text.lower() for c in ".e") and "/" not in text:
             return float(text)

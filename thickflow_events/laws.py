@@ -42,7 +42,12 @@ __all__ = [
 # --- Section 2: the two families -------------------------------------------------------------
 
 def coefficients(v, v_u, theta_f):
-    """Return ``(k, c)`` with ``k = v_u / (v + v_u)`` and ``c = v k theta_f`` (MODEL.md 2)."""
+    """Return ``(k, c)`` with ``k = v_u / (v + v_u)`` and ``c = v k theta_f`` (MODEL.md 2).
+
+    >>> from fractions import Fraction
+    >>> coefficients(Fraction(3, 10), 1, Fraction(1, 2))
+    (Fraction(10, 13), Fraction(3, 26))
+    """
     k = v_u / (v + v_u)
     return k, v * k * theta_f
 
@@ -113,6 +118,15 @@ def front_regime_B_advances(model, R_x) -> bool:
 
 def front_regime_B_speed(model, R_x, g_slope):
     """Speed of an advancing regime-B front: ``s = v (k theta_f - R_x) / (R_x - k g')`` (MODEL.md 3.2).
+
+    Right after the A -> B switch of the paper's problem, ``R_x = k theta_f (1 + k)`` on a flat
+    floor and the front moves at ``-v v_u / (v + 2 v_u)``:
+
+    >>> from fractions import Fraction
+    >>> from thickflow_events import ThickFlow
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> front_regime_B_speed(m, m.k * m.theta_f * (1 + m.k), 0)
+    Fraction(-3, 23)
 
     The law holds for ``R_x > k theta_f``, where it gives a speed in (-v, 0); anything else raises
     ``UnsupportedRegimeError``.
