@@ -108,13 +108,15 @@ def test_unsupported_state_names_time_place_and_law():
     """A state the laws do not cover raises UnsupportedRegimeError with the time, the place and the law."""
     sim = tfe.Simulation(EXACT, r0=1)
     # corrupt the arriving downhill slope so the switch to regime B would retreat (R_x <= k theta_f)
-    slope, b = sim._downhill.segments[0]
-    sim._downhill.segments[0] = (Fraction(0), b)
+    down = sim._zones[0].down
+    slope, b = down.segments[0]
+    down.segments[0] = (Fraction(-1), b)
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.step()
     err = info.value
     assert err.time == Fraction(26, 3) and err.x == Fraction(-13, 5)
     assert "MODEL.md 3.2" in err.law and "t = 26/3" in str(err) and "x = -13/5" in str(err)
+    assert "retreating front" in err.law
 
 
 def test_model_is_immutable():
@@ -124,5 +126,10 @@ def test_model_is_immutable():
 
 
 def test_event_kinds_have_a_fixed_tie_order():
-    """Ties at equal times resolve wall arrivals, then downhill arrivals at a front, then A -> B switches."""
-    assert [k.rank for k in (EventKind.UPHILL_AT_WALL, EventKind.DOWNHILL_AT_FRONT, EventKind.FRONT_A_TO_B)] == [0, 1, 2]
+    """Ties resolve in the documented order: freezing, the inflow, the wall, tails, detachment, fronts."""
+    order = [EventKind.ZONE_FROZEN, EventKind.POURING_STOPPED, EventKind.POURING_STARTED,
+             EventKind.INFLOW_CHANGE, EventKind.UPHILL_AT_WALL, EventKind.UPHILL_AT_TAIL,
+             EventKind.DOWNHILL_AT_TAIL, EventKind.TAIL_A_TO_B, EventKind.DETACHMENT,
+             EventKind.DOWNHILL_AT_FRONT, EventKind.UPHILL_AT_FRONT, EventKind.FRONT_AT_STATIC_BREAK,
+             EventKind.FRONT_A_TO_B]
+    assert [k.rank for k in order] == list(range(len(order))) and len(EventKind) == len(order)

@@ -96,8 +96,9 @@ def test_check_detects_a_broken_state():
     import pytest
     sim = sim_for((Fraction(3, 10), 1, Fraction(1, 2), 1))
     sim.run_events(3)
-    slope, b = sim._uphill.segments[-1]
-    sim._uphill.segments[-1] = (slope, b + 1)     # a made-up jump in h at the front
+    up = sim._zones[0].up
+    slope, b = up.segments[0]
+    up.segments[0] = (slope, b + 1)               # a made-up jump in h at the front
     sim._cache = None
     with pytest.raises(AssertionError):
         sim._check()

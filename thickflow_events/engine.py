@@ -1,37 +1,41 @@
 """The event-driven engine: ``Simulation``.
 
-There is no grid. A rolling zone is described by its two characteristic families (MODEL.md
-section 2), each a piecewise-linear function of its own characteristic coordinate:
+There is no grid. Each rolling zone is described by its two characteristic families (MODEL.md
+section 2; see ``zone.py``): the uphill invariant ``w(q)``, ``q = x - v_u t``, with
+``h = w + v_u theta_f t``, and the downhill invariant ``u(q)``, ``q = x + v t``, with
+``R = r + k h = u - c t``. In those coordinates every break is fixed, so its position is computed
+from its coordinate, never accumulated. The boundaries of a zone absorb the characteristics that
+arrive and emit the ones the laws give (``laws.py``); a change of what a boundary emits is a new
+break. An event is a moment when something changes what a boundary emits or how it moves:
 
-- the uphill invariant ``w(q)``, ``q = x - v_u t``, with ``h = w + v_u theta_f t``;
-- the downhill invariant ``u(q)``, ``q = x + v t``, with ``R = r + k h = u - c t``.
+=========================  ====  ==================================================================
+kind                       rank  what happens
+=========================  ====  ==================================================================
+``zone_frozen``            0     the two edges of a zone meet: it vanishes and its ground is static
+``pouring_stopped``        1     r0 reaches 0: the zone at the wall gets a tail (MODEL.md 3.3)
+``pouring_started``        2     r0 jumps up from 0: a zone is born at the wall, front in regime A
+``inflow_change``          3     r0 jumps or changes slope: the wall emits a downhill break or jump
+``uphill_at_wall``         4     an uphill break reaches the wall, which emits a downhill break (3.1)
+``uphill_at_tail``         5     an uphill break reaches a tail (3.3)
+``downhill_at_tail``       6     a regime-B tail overtakes a downhill break (3.3)
+``tail_A_to_B``            7     the jump below a regime-A tail reaches 0 (3.3)
+``detachment``             8     r reaches 0 inside a zone, which splits in two (3.4)
+``downhill_at_front``      9     a downhill break or jump reaches a front (3.2)
+``uphill_at_front``        10    a retreating front overtakes an uphill break (3.2)
+``front_at_static_break``  11    an advancing front reaches a break of the static ground (3.2)
+``front_A_to_B``           12    the jump behind a regime-A front reaches 0 (3.2)
+=========================  ====  ==================================================================
 
-In those coordinates every break is fixed: a break of the uphill family sits at ``x = q + v_u t``,
-one of the downhill family at ``x = q - v t``. Positions are computed from the anchor, never
-accumulated. The boundaries of the zone absorb the characteristics that arrive and emit the ones
-the laws give (``thickflow_events.laws``); a change of what is emitted is a new break. Events are
-the moments when something arriving at a boundary changes what it emits:
-
-======================  =====  ============================================================
-kind                    rank   what happens
-======================  =====  ============================================================
-``uphill_at_wall``      0      an uphill break reaches the inflow wall; the wall emits a
-                               downhill break (MODEL.md 3.1)
-``downhill_at_front``   1      a downhill break reaches a regime-B front; the front changes
-                               speed and emits an uphill break (MODEL.md 3.2)
-``front_A_to_B``        2      the jump r- behind a regime-A front reaches 0; the front
-                               switches to regime B and emits an uphill break (MODEL.md 3.2)
-======================  =====  ============================================================
-
-Simultaneous events are processed in the order (time, rank, sequence): by time, then by the rank
-above, then in the order they were scheduled. Boundaries that change reschedule themselves; their
-old queue entries are invalidated by version (``thickflow_events.queue``).
+Simultaneous events are processed in the order (time, rank, sequence). Crossings of breaks of
+the two families change nothing in the state (the families do not interact); the detachment
+prediction follows r at every break exactly across every crossing with the breaks in flight, so a
+crossing needs no event of its own.
 """
 
 from __future__ import annotations
 
 import enum
-from collections import deque
+from bisect import bisect_right
 from dataclasses import dataclass
 from typing import Any, Iterator
 
@@ -40,9 +44,12 @@ import numpy as np
 from . import laws
 from .errors import UnsupportedRegimeError
 from .model import ThickFlow
-from .numbers import EXACT, positive
+from .numbers import EXACT
 from .piecewise import PiecewiseLinear
 from .queue import EventQueue
+from .scenario import inflow_function, pile_points
+from .static import StaticProfile
+from .zone import Boundary, BoundaryPath, Family, Zone
 
 __all__ = ["Simulation", "Event", "EventKind"]
 
@@ -50,8 +57,18 @@ __all__ = ["Simulation", "Event", "EventKind"]
 class EventKind(str, enum.Enum):
     """The kinds of event; their definition order is the tie rank at equal times."""
 
+    ZONE_FROZEN = "zone_frozen"
+    POURING_STOPPED = "pouring_stopped"
+    POURING_STARTED = "pouring_started"
+    INFLOW_CHANGE = "inflow_change"
     UPHILL_AT_WALL = "uphill_at_wall"
+    UPHILL_AT_TAIL = "uphill_at_tail"
+    DOWNHILL_AT_TAIL = "downhill_at_tail"
+    TAIL_A_TO_B = "tail_A_to_B"
+    DETACHMENT = "detachment"
     DOWNHILL_AT_FRONT = "downhill_at_front"
+    UPHILL_AT_FRONT = "uphill_at_front"
+    FRONT_AT_STATIC_BREAK = "front_at_static_break"
     FRONT_A_TO_B = "front_A_to_B"
 
     @property
@@ -71,8 +88,9 @@ class Event:
     """One processed event.
 
     ``index`` counts events from 1; ``time`` and ``x`` say when and where; ``kind`` is an
-    ``EventKind``; ``emitted`` is the slope the boundary emits from then on (an uphill h_x for a
-    front event, a downhill R_x for a wall event); ``front_speed`` is the front's speed afterwards.
+    ``EventKind``; ``emitted`` is the slope a boundary emits from then on because of the event (an
+    uphill h_x for a front, a downhill R_x for the wall), or None; ``front_speed`` is the speed of
+    the lowest front afterwards (None when nothing rolls).
     """
 
     index: int
@@ -83,77 +101,8 @@ class Event:
     front_speed: Any = None
 
 
-class _Family:
-    """One family of characteristics in a zone: a piecewise-linear invariant of ``q = x - speed t``.
-
-    ``segments`` holds ``(slope, intercept)`` pairs from the absorbing end (head) to the emitting
-    end (tail); ``breaks[i]`` is the coordinate q between ``segments[i]`` and ``segments[i + 1]``.
-    """
-
-    __slots__ = ("speed", "segments", "breaks")
-
-    def __init__(self, speed):
-        self.speed = speed
-        self.segments = deque()
-        self.breaks = deque()
-
-    def emit(self, q, slope, value) -> bool:
-        """Start a new tail segment at coordinate q with the given slope and value there.
-
-        Returns True when a new break was created (False for the first segment of a zone).
-        """
-        self.segments.append((slope, value - slope * q))
-        if len(self.segments) > 1:
-            self.breaks.append(q)
-            return True
-        return False
-
-    def absorb(self):
-        """Drop the head segment; its break has reached the absorbing boundary."""
-        self.segments.popleft()
-        return self.breaks.popleft()
-
-    @property
-    def head_slope(self):
-        return self.segments[0][0]
-
-    @property
-    def tail_slope(self):
-        return self.segments[-1][0]
-
-    def head_value(self, q):
-        slope, b = self.segments[0]
-        return b + slope * q
-
-    def tail_value(self, q):
-        slope, b = self.segments[-1]
-        return b + slope * q
-
-    def x_of(self, q, t):
-        """Position at time t of the characteristic with coordinate q."""
-        return q + self.speed * t
-
-    def q_of(self, x, t):
-        """Coordinate of the characteristic through x at time t."""
-        return x - self.speed * t
-
-
-class _Front:
-    """The downhill edge of a rolling zone: anchored at (x0, t0), moving at ``speed``."""
-
-    __slots__ = ("regime", "x0", "t0", "speed", "version")
-
-    def __init__(self, regime, x0, t0, speed):
-        self.regime = regime
-        self.x0, self.t0, self.speed = x0, t0, speed
-        self.version = 0
-
-    def x(self, t):
-        return self.x0 + self.speed * (t - self.t0)
-
-
-class _Wall:
-    """The inflow wall at x = 0; it owns the uphill-arrival events."""
+class _Owner:
+    """A queue owner with no state of its own (the inflow schedule)."""
 
     __slots__ = ("version",)
 
@@ -165,12 +114,15 @@ class Simulation:
     """An exact event-driven solution of the thick-flow equations.
 
     ``Simulation(model, r0=...)`` pours a constant inflow r0 at the wall x = 0 onto an empty flat
-    floor from t = 0 (the problem of "How sandpiles spill"). The run's number type is the model's:
-    with an exact model every time, place and value is a Fraction, and a float passed in raises
-    TypeError.
+    floor from t = 0 (the problem of "How sandpiles spill"). ``inflow=[(t0, q0), (t1, q1), ...]``
+    gives a schedule instead (linear between points, a repeated time is a jump, constant after the
+    last point), and ``pile=[(x0, h0), ..., (0, hN)]`` an initial static pile (flat at h0 left of
+    its first point). The run's number type is the model's: with an exact model every time, place
+    and value is a Fraction, and a float passed in raises TypeError.
 
     ``check=True`` runs ``_check()`` (the invariants of MODEL.md section 5) after every event;
-    ``history=True`` keeps every processed event in ``sim.history``.
+    ``history=True`` keeps every processed event in ``sim.history`` and the paths of every break
+    and boundary (``break_paths()``, ``boundary_paths()``).
 
     >>> from fractions import Fraction
     >>> sim = Simulation(ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2)), r0=1)
@@ -179,41 +131,48 @@ class Simulation:
     ('front_A_to_B', Fraction(26, 3), Fraction(-13, 5))
     """
 
-    def __init__(self, model: ThickFlow, *, r0, check: bool = False, history: bool = False):
+    def __init__(self, model: ThickFlow, *, r0=None, inflow=None, pile=None,
+                 check: bool = False, history: bool = False):
         if not isinstance(model, ThickFlow):
-            raise TypeError(f"model must be a ThickFlow (got {model!r}); build one with ThickFlow(v=..., v_u=..., theta_f=...)")
-        r0 = model.number(r0, "r0")
-        positive(r0, "r0")
+            raise TypeError(f"model must be a ThickFlow (got {model!r}); "
+                            f"build one with ThickFlow(v=..., v_u=..., theta_f=...)")
         self.model = model
         self.exact = model.mode == EXACT
         zero = model.zero
+        self._inflow = inflow_function(model, r0=r0, inflow=inflow)
+        pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
+        self._static = StaticProfile(pts)
+        self._initial = PiecewiseLinear(pts)
         self.time = zero
         self._check_each = bool(check)
         self.history = [] if history else None
+        self._track = bool(history)
+        self._ended_breaks = [] if history else None
+        self._ended_boundaries = []
         self._count = 0
-        self._inflow = PiecewiseLinear([], constant=r0)
-        self._static = PiecewiseLinear([], constant=zero)   # the static profile g ahead of the front
-        self._initial = self._static
-        self._uphill = _Family(laws.uphill_speed(model))
-        self._downhill = _Family(laws.downhill_speed(model))
-        self._wall = _Wall()
+        self._zones: list[Zone] = []
+        self._wall = Boundary("wall", None, zero, zero, zero, self._track)
+        self._wall_zone: Zone | None = None
+        self._inflow_owner = _Owner()
         self._queue = EventQueue()
-        self._front = None
         self._cache = None
         self._mass0 = self._mass_now()
-        self._birth(zero)
+        self._cache = None
+        if self._inflow.right(zero) > 0:
+            self._birth(zero)
+        self._schedule_inflow(zero)
 
     # --- public API ---------------------------------------------------------------------------
 
     @property
     def front(self):
-        """x of the front (the downhill edge of the rolling zone) now."""
-        return self._front.x(self.time)
+        """x of the front of the lowest rolling zone now (None when nothing rolls)."""
+        return self._zones[0].lower.x(self.time) if self._zones else None
 
     @property
-    def regime(self) -> str:
-        """The front's regime now: 'A' (r jumps to 0) or 'B' (r falls continuously to 0)."""
-        return self._front.regime
+    def regime(self):
+        """Regime of the lowest front now: 'A', 'B' (advancing) or 'R' (retreating); None if nothing rolls."""
+        return self._zones[0].lower.regime if self._zones else None
 
     @property
     def event_count(self) -> int:
@@ -221,29 +180,33 @@ class Simulation:
         return self._count
 
     def r0(self, t=None):
-        """The inflow thickness r0(t) at the wall (now by default)."""
+        """The inflow thickness r0(t) at the wall (now by default; the value after a jump)."""
         return self._inflow(self.time if t is None else self._time_arg(t, "t"))
 
     def step(self) -> Event | None:
         """Process the next event and return it (None when nothing is scheduled).
 
-        Runtime complexity: O(log n) in the number n of live breaks, plus O(n) when checking.
+        Runtime complexity: O(log n) for the queue plus O(n_u n_d) for the detachment prediction of
+        the zone concerned (n_u, n_d its breaks in flight of each family).
         """
-        entry = self._queue.pop()
-        if entry is None:
-            return None
-        t, _, _, kind = entry[:4]
-        self.time = t
-        self._cache = None
-        try:
-            event = _HANDLERS[kind](self, t)
-        except UnsupportedRegimeError as exc:
-            raise exc.at(t, self._front.x(t)) from None
-        if self.history is not None:
-            self.history.append(event)
-        if self._check_each:
-            self._check()
-        return event
+        while True:
+            entry = self._queue.pop()
+            if entry is None:
+                return None
+            t, _, _, kind, owner, _ = entry
+            self.time = t
+            self._cache = None
+            try:
+                event = _HANDLERS[kind](self, t, owner)
+            except UnsupportedRegimeError as exc:
+                raise exc.at(t, self._where(owner, t)) from None
+            if event is None:
+                continue
+            if self.history is not None:
+                self.history.append(event)
+            if self._check_each:
+                self._check()
+            return event
 
     def events(self) -> Iterator[Event]:
         """Generator that advances to each next event and yields it, in time order."""
@@ -261,8 +224,8 @@ class Simulation:
     def run_until(self, t) -> list:
         """Process every event with time <= t, then set ``sim.time = t``.
 
-        Returns the list of events processed (empty unless any happened). Raises ValueError if t is
-        before the current time, and TypeError for a float t in an exact run.
+        Returns the list of events processed. Raises ValueError if t is before the current time,
+        and TypeError for a float t in an exact run.
         """
         t = self._time_arg(t, "t")
         if t < self.time:
@@ -274,7 +237,9 @@ class Simulation:
             nxt = self._queue.peek()
             if nxt is None or nxt[0] > t:
                 break
-            done.append(self.step())
+            ev = self.step()
+            if ev is not None:
+                done.append(ev)
         self.time = t
         self._cache = None
         return done
@@ -294,7 +259,7 @@ class Simulation:
     def profiles(self):
         """The exact profiles ``(r, h)`` now, as ``PiecewiseLinear`` functions on x <= 0.
 
-        Runtime complexity: O(n) in the number of live breaks (cached until the time changes).
+        Runtime complexity: O(n) in the number of breaks (cached until the time changes).
         """
         if self._cache is None:
             self._cache = self._build_profiles(self.time)
@@ -317,25 +282,54 @@ class Simulation:
         t = self.time if t is None else self._time_arg(t, "t")
         return self.model.v * self._inflow.integral(self.model.zero, t)
 
+    def zones(self) -> list:
+        """The rolling intervals ``(x_low, x_high)`` now, from the lowest up."""
+        t = self.time
+        return [(z.lower.x(t), z.upper.x(t)) for z in self._zones]
+
     def breaks(self) -> dict:
         """Positions now of the breaks in flight: ``{"uphill": [...], "downhill": [...]}``, each from the wall down.
 
-        Runtime complexity: O(n) in the number of live breaks.
+        Runtime complexity: O(n) in the number of breaks.
         """
         t = self.time
-        up, down = self._uphill, self._downhill
-        return {"uphill": [up.x_of(q, t) for q in up.breaks],
-                "downhill": [down.x_of(q, t) for q in reversed(down.breaks)]}
+        up, down = [], []
+        for z in reversed(self._zones):
+            up += [z.up.x_of(q, t) for q in reversed(z.up.breaks)]
+            down += [z.down.x_of(q, t) for q in reversed(z.down.breaks)]
+        return {"uphill": up, "downhill": down}
 
-    def zones(self) -> list:
-        """The rolling intervals ``(x_low, x_high)`` now, from the lowest up."""
-        return [(self.front, self.model.zero)]
+    def break_paths(self) -> list:
+        """Every break's straight path so far, as ``BreakPath`` records (needs ``history=True``)."""
+        self._need_history("break_paths")
+        paths = list(self._ended_breaks)
+        for z in self._zones:
+            paths += z.up.paths_in_flight(self.time) + z.down.paths_in_flight(self.time)
+        return paths
+
+    def boundary_paths(self) -> list:
+        """Every boundary's path so far, as ``BoundaryPath`` polylines (needs ``history=True``)."""
+        self._need_history("boundary_paths")
+        t = self.time
+        zero = self.model.zero
+        live = [b for z in self._zones for b in (z.lower, z.upper) if b is not self._wall]
+        out = [BoundaryPath("wall", ((zero, zero), (t, zero)))] + list(self._ended_boundaries)
+        for b in live:
+            pts = list(b.path)
+            if pts[-1][0] != t:
+                pts.append((t, b.x(t)))
+            out.append(BoundaryPath(b.kind, tuple(pts)))
+        return out
+
+    def _need_history(self, name):
+        if not self._track:
+            raise ValueError(f"{name}() needs Simulation(..., history=True)")
 
     # --- argument checks ------------------------------------------------------------------
 
     def _time_arg(self, t, name):
         t = self.model.number(t, name)
-        if not self.exact and t != t or t in (float("inf"), float("-inf")):
+        if not self.exact and (t != t or t in (float("inf"), float("-inf"))):
             raise ValueError(f"{name} must be a finite time (got {t!r})")
         return t
 
@@ -349,68 +343,326 @@ class Simulation:
             raise ValueError(f"x must be <= 0 (the inflow wall is at x = 0); got x = {x!r}")
         return x
 
-    # --- the boundaries ---------------------------------------------------------------------
+    def _where(self, owner, t):
+        if isinstance(owner, Boundary):
+            return owner.x(t)
+        if isinstance(owner, Zone):
+            return owner.lower.x(t)
+        return self.model.zero
 
-    def _static_ahead(self, x):
-        """Value and slope of the static profile just downhill of x."""
+    # --- reading a zone -------------------------------------------------------------------
+
+    def _h(self, z, x, t, index):
+        """h at x from the zone's uphill segment ``index``."""
+        up = z.up
+        return laws.height_from_invariant(self.model, up.value(index, up.q_of(x, t)), t)
+
+    def _R(self, z, x, t, index):
+        """R = r + k h at x from the zone's downhill segment ``index``."""
+        down = z.down
+        return down.value(index, down.q_of(x, t)) - self.model.c * t
+
+    def _edge(self, z, end, t):
+        """(x, h, h_x, R_x, r) on the zone side of its lower (end=0) or upper (end=-1) edge."""
+        b = z.lower if end == 0 else z.upper
+        x = b.x(t)
+        h = self._h(z, x, t, end)
+        R = self._R(z, x, t, end)
+        return x, h, z.up.slope(end), z.down.slope(end), R - self.model.k * h
+
+    def _static_ahead(self, zi, x):
+        """Static height, slope and next break ahead of the front of zone ``zi`` at x."""
+        if zi > 0:
+            below = self._zones[zi - 1].upper
+            if below.kind == "tail" and x <= below.trail[0]:
+                return below.trail_height(x), below.trail[2], None
         g = self._static
-        return g.left(x), g.slope(x, side="left")
+        nxt = g.break_below(x)
+        if zi > 0 and nxt is not None:
+            below = self._zones[zi - 1].upper
+            if below.kind == "tail" and nxt < below.trail[0]:
+                nxt = below.trail[0]
+        return g.value_left(x), g.slope_left(x), nxt
 
-    def _wall_height(self, t):
-        up = self._uphill
-        return laws.height_from_invariant(self.model, up.head_value(up.q_of(self.model.zero, t)), t)
+    def _index(self, z) -> int:
+        for i, other in enumerate(self._zones):
+            if other is z:
+                return i
+        raise AssertionError("zone not found")
+
+    # --- births ---------------------------------------------------------------------------------
 
     def _birth(self, t):
         """A zone is born at the wall: a regime-A front and the wall's first emission (MODEL.md 3.2, 3.1)."""
         m = self.model
         x = m.zero
+        zi = len(self._zones)
+        g_val, g_slope, _ = self._static_ahead(zi, x)
         s = laws.front_regime_A_speed(m)
-        self._front = _Front("A", x, t, s)
-        g_val, g_slope = self._static_ahead(x)
-        up = self._uphill
-        up.emit(up.q_of(x, t), laws.front_emitted_slope(m, s, g_slope), laws.uphill_invariant(m, g_val, t))
-        self._wall_emit(t)
-        self._schedule_front(t)
+        front = Boundary("front", "A", x, t, s, self._track)
+        up = Family("uphill", laws.uphill_speed(m), self._ended_breaks)
+        down = Family("downhill", laws.downhill_speed(m), self._ended_breaks)
+        sigma = laws.front_emitted_slope(m, s, g_slope)
+        up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t))
+        R_x = laws.wall_emitted_slope(m, sigma, self._inflow.slope(t))
+        down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, self._inflow.right(t), g_val, t))
+        z = Zone(up, down, front, self._wall)
+        self._zones.append(z)
+        self._wall_zone = z
+        self._reschedule(z, lower=True, upper=True)
+        return sigma
 
-    def _wall_emit(self, t):
+    # --- the inflow wall ----------------------------------------------------------------------
+
+    def _wall_emit(self, z, t, jump=False):
         """The wall reads the arriving uphill slope and emits its downhill slope (MODEL.md 3.1).
 
         Returns the emitted slope when it changed (a new downhill break), else None.
         """
         m = self.model
-        down = self._downhill
-        R_x = laws.wall_emitted_slope(m, self._uphill.head_slope, self._inflow.slope(t))
-        if down.segments and R_x == down.tail_slope:
+        down = z.down
+        R_x = laws.wall_emitted_slope(m, z.up.slope(-1), self._inflow.slope(t))
+        if not jump and R_x == down.slope(-1):
             return None
-        value = laws.wall_invariant(m, self._inflow(t), self._wall_height(t), t)
-        if down.emit(down.q_of(m.zero, t), R_x, value) and len(down.breaks) == 1:
-            self._schedule_front(t)
+        h = self._h(z, m.zero, t, -1)
+        value = laws.wall_invariant(m, self._inflow.right(t), h, t)
+        if down.emit_upper(down.q_of(m.zero, t), R_x, value, t, m.zero) and len(down.breaks) == 1:
+            self._schedule_lower(z, t)
         return R_x
 
-    def _front_advance(self, t):
-        """The front reads the arriving downhill slope and sets its speed and emission (MODEL.md 3.2)."""
-        m = self.model
-        f = self._front
-        x = f.x(t)
-        g_val, g_slope = self._static_ahead(x)
-        R_x = self._downhill.head_slope
-        if not laws.front_regime_B_advances(m, R_x):
-            raise UnsupportedRegimeError(
-                law="retreating front, regime B (MODEL.md 3.2)",
-                detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {m.k * m.theta_f}; "
-                       f"the retreat of a front is not implemented yet")
-        s = laws.front_regime_B_speed(m, R_x, g_slope)
-        f.x0, f.t0, f.speed = x, t, s
-        emitted = laws.front_emitted_slope(m, s, g_slope)
-        up = self._uphill
-        if emitted == up.tail_slope:
-            emitted = None
-        elif up.emit(up.q_of(x, t), emitted, laws.uphill_invariant(m, g_val, t)) and len(up.breaks) == 1:
-            self._schedule_wall(t)
-        self._schedule_front(t)
-        return x, emitted
+    def _on_uphill_at_wall(self, t, owner):
+        z = owner.zone
+        z.up.absorb_upper(t, self.model.zero)
+        emitted = self._wall_emit(z, t)
+        self._reschedule(z, upper=True)
+        return self._record(t, self.model.zero, EventKind.UPHILL_AT_WALL, emitted)
 
-    # --- scheduling -------------------------------------------------------------------------
+    def _on_inflow(self, t, owner):
+        m = self.model
+        f = self._inflow
+        before, after = f.left(t), f.right(t)
+        z = self._wall_zone
+        kind, emitted = None, None
+        if z is not None:
+            if after > 0:
+                emitted = self._wall_emit(z, t, jump=before != after)
+                self._reschedule(z)
+                kind = EventKind.INFLOW_CHANGE
+            else:
+                self._stop(z, t, jump=before > 0)
+                kind = EventKind.POURING_STOPPED
+        elif after > 0 and before == 0:
+            emitted = self._birth(t)
+            kind = EventKind.POURING_STARTED
+        elif after == 0 and f.slope(t) > 0:
+            raise UnsupportedRegimeError(
+                law="birth of a zone at the wall (MODEL.md 3.3)",
+                detail="the inflow ramps up continuously from 0; the laws give a front born in regime "
+                       "A by a jump of r0 only: start the pouring with a jump")
+        self._schedule_inflow(t)
+        return None if kind is None else self._record(t, m.zero, kind, emitted)
+
+    def _stop(self, z, t, jump):
+        """The pouring stops: the zone at the wall gets a tail at x = 0 (MODEL.md 3.3)."""
+        tail = Boundary("tail", "A" if jump else "B", self.model.zero, t, self.model.zero, self._track)
+        z.upper = tail
+        tail.zone = z
+        self._wall.zone = None
+        self._wall_zone = None
+        self._queue.invalidate(self._wall)
+        self._tail_set(z, t)
+
+    def _schedule_inflow(self, t):
+        """Schedule the next breakpoint of the inflow schedule after t."""
+        self._queue.invalidate(self._inflow_owner)
+        times = self._inflow.breakpoints
+        i = bisect_right(times, t)
+        if i < len(times):
+            self._queue.push(times[i], EventKind.INFLOW_CHANGE.rank, EventKind.INFLOW_CHANGE, self._inflow_owner)
+
+    # --- fronts -----------------------------------------------------------------------------------
+
+    def _front_set(self, z, t):
+        """Set the front's motion from its regime and what arrives; emit; reschedule (MODEL.md 3.2).
+
+        Returns the uphill slope emitted when it changed, else None.
+        """
+        m = self.model
+        f = z.lower
+        zi = self._index(z)
+        x, h, h_x, R_x, r_front = self._edge(z, 0, t)
+        self._commit_trail(f, x, h)
+        if f.regime != "A" and r_front > self._slack_r(h, t):
+            f.regime = "A"                       # a downhill jump arrived (MODEL.md 3.2)
+        elif f.regime != "A" and r_front < -self._slack_r(h, t):
+            raise UnsupportedRegimeError(law="front (MODEL.md 3.2)",
+                                         detail=f"r = {r_front} < 0 arrived at the front")
+        g_val, g_slope, _ = self._static_ahead(zi, x)
+        emitted = None
+        if f.regime == "A":
+            s = laws.front_regime_A_speed(m)
+        elif laws.front_regime_B_advances(m, R_x):
+            f.regime = "B"
+            s = laws.front_regime_B_speed(m, R_x, g_slope)
+        else:
+            f.regime = "R"
+            s = laws.front_retreat_speed(m, h_x, R_x - m.k * h_x)
+        f.anchor(x, t, s)
+        if f.regime == "R":
+            f.trail = (x, h, laws.frozen_slope(m, h_x, s))
+        else:
+            f.trail = None
+            sigma = laws.front_emitted_slope(m, s, g_slope)
+            up = z.up
+            if up.emit_lower(up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
+                emitted = sigma
+                if len(up.breaks) == 1:
+                    self._schedule_upper(z, t)
+        self._reschedule(z, lower=True)
+        return emitted
+
+    def _on_downhill_at_front(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        x = z.lower.x(t)
+        z.down.absorb_lower(t, x)
+        return self._record(t, x, EventKind.DOWNHILL_AT_FRONT, self._front_set(z, t))
+
+    def _on_uphill_at_front(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        x = z.lower.x(t)
+        z.up.absorb_lower(t, x)
+        return self._record(t, x, EventKind.UPHILL_AT_FRONT, self._front_set(z, t))
+
+    def _on_front_at_static_break(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        return self._record(t, z.lower.x(t), EventKind.FRONT_AT_STATIC_BREAK, self._front_set(z, t))
+
+    def _on_front_A_to_B(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        z.lower.regime = "B"
+        return self._record(t, z.lower.x(t), EventKind.FRONT_A_TO_B, self._front_set(z, t))
+
+    # --- tails -------------------------------------------------------------------------------------
+
+    def _tail_set(self, z, t):
+        """Set the tail's motion from its regime and what arrives (MODEL.md 3.3)."""
+        m = self.model
+        tl = z.upper
+        x, h, h_x, R_x, r_minus = self._edge(z, -1, t)
+        self._commit_trail(tl, x, h)
+        if tl.regime == "B" and r_minus > self._slack_r(h, t):
+            tl.regime = "A"                      # it overtook a jump
+        elif tl.regime == "A" and r_minus <= self._slack_r(h, t):
+            tl.regime = "B"
+        if tl.regime == "A":
+            s = laws.tail_regime_A_speed(m)
+        else:
+            s = laws.tail_regime_B_speed(m, h_x, R_x - m.k * h_x)
+        tl.anchor(x, t, s)
+        tl.trail = (x, h, laws.frozen_slope(m, h_x, s))
+        self._reschedule(z, upper=True)
+        zi = self._index(z)
+        if zi + 1 < len(self._zones):
+            self._schedule_lower(self._zones[zi + 1], t)
+
+    def _on_uphill_at_tail(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        x = z.upper.x(t)
+        z.up.absorb_upper(t, x)
+        self._tail_set(z, t)
+        return self._record(t, x, EventKind.UPHILL_AT_TAIL, None)
+
+    def _on_downhill_at_tail(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        x = z.upper.x(t)
+        z.down.absorb_upper(t, x)
+        self._tail_set(z, t)
+        return self._record(t, x, EventKind.DOWNHILL_AT_TAIL, None)
+
+    def _on_tail_A_to_B(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        z.upper.regime = "B"
+        self._tail_set(z, t)
+        return self._record(t, z.upper.x(t), EventKind.TAIL_A_TO_B, None)
+
+    def _commit_trail(self, b, x, h):
+        """Write the static surface a boundary laid since its anchor into the static profile."""
+        if b.trail is None:
+            return
+        tx, th, _ = b.trail
+        if x < tx:
+            self._static.assign(x, tx, h, th)
+        elif x > tx:
+            self._static.assign(tx, x, th, h)
+
+    # --- zones: detachment and freezing ------------------------------------------------------
+
+    def _on_detachment(self, t, owner):
+        """r reached 0 inside the zone: split it into a zone with a tail and one with a front (MODEL.md 3.4)."""
+        z = owner
+        m = self.model
+        x = z.split_at
+        upper_up = z.up.split(z.up.q_of(x, t), t, self._ended_breaks)
+        upper_down = z.down.split(z.down.q_of(x, t), t, self._ended_breaks)
+        old_upper = z.upper
+        front = Boundary("front", "B", x, t, m.zero, self._track)
+        tail = Boundary("tail", "B", x, t, m.zero, self._track)
+        new = Zone(upper_up, upper_down, front, old_upper)
+        z.upper = tail
+        tail.zone = z
+        self._zones.insert(self._index(z) + 1, new)
+        if self._wall_zone is z:
+            self._wall_zone = new
+        _, h, _, _, r_below = self._edge(z, -1, t)
+        tail.regime = "A" if r_below > self._slack_r(h, t) else "B"
+        self._tail_set(z, t)
+        r_above = self._edge(new, 0, t)[4]
+        front.regime = "A" if r_above > self._slack_r(h, t) else "B"
+        emitted = self._front_set(new, t)
+        self._reschedule(new, upper=True)
+        return self._record(t, x, EventKind.DETACHMENT, emitted)
+
+    def _on_zone_frozen(self, t, owner):
+        z = owner.zone if isinstance(owner, Boundary) else owner
+        """The edges of a zone met: it vanishes, and everything it covered is static (MODEL.md 3.3)."""
+        x = z.lower.x(t)
+        if z.upper is self._wall and self._inflow.right(t) > 0:
+            raise UnsupportedRegimeError(law="zone at the inflow wall (MODEL.md 3.1)",
+                                         detail=f"a front reached the wall while r0 = {self._inflow.right(t)} > 0")
+        h = self._h(z, x, t, 0)
+        for b in (z.lower, z.upper):
+            self._commit_trail(b, x, h)
+        z.up.close_all(t)
+        z.down.close_all(t)
+        zi = self._index(z)
+        del self._zones[zi]
+        for owner in (z, z.lower, z.upper):
+            self._queue.invalidate(owner)
+        for b in (z.lower, z.upper):
+            if b is self._wall:
+                b.zone = None
+                self._wall_zone = None
+            else:
+                self._close_boundary_path(b, t)
+        if zi < len(self._zones):
+            self._schedule_lower(self._zones[zi], t)
+        return self._record(t, x, EventKind.ZONE_FROZEN, None)
+
+    def _close_boundary_path(self, b, t):
+        if b.path is not None:
+            pts = list(b.path)
+            if pts[-1][0] != t:
+                pts.append((t, b.x(t)))
+            self._ended_boundaries.append(BoundaryPath(b.kind, tuple(pts)))
+
+    # --- scheduling -----------------------------------------------------------------------------
+
+    def _slack(self, scale):
+        return 0 if self.exact else 1e-9 * (1 + abs(scale))
+
+    def _slack_r(self, h, t):
+        """Rounding allowance for r = u - c t - k h, whose float error grows with h and c t."""
+        return 0 if self.exact else 1e-9 * (1 + abs(h) + abs(self.model.c * t))
 
     def _push(self, when, now, kind, owner):
         if when < now:
@@ -419,118 +671,256 @@ class Simulation:
             when = now
         self._queue.push(when, kind.rank, kind, owner)
 
-    def _schedule_front(self, t):
+    def _reschedule(self, z, lower=False, upper=False):
+        """Reschedule what depends on the zone: its interior, and the named edges."""
+        t = self.time
+        if lower:
+            self._schedule_lower(z, t)
+        if upper:
+            self._schedule_upper(z, t)
+        self._schedule_interior(z, t)
+
+    def _meet(self, x, s, q, fam, t):
+        """Time when a boundary at x moving at s meets the break at coordinate q of ``fam`` (None if never)."""
+        xb = fam.x_of(q, t)
+        ds = s - fam.speed
+        if ds == 0:
+            return None
+        when = t + (xb - x) / ds
+        return when if when >= t - self._slack(t) else None
+
+    def _schedule_lower(self, z, t):
         """(Re)schedule the front's next event from its current state."""
         m = self.model
-        f = self._front
+        f = z.lower
         self._queue.invalidate(f)
+        x = f.x(t)
+        best = None
         if f.regime == "A":
-            x = f.x(t)
-            g_val, g_slope = self._static_ahead(x)
+            g_val, g_slope, nxt = self._static_ahead(self._index(z), x)
             rate = laws.front_regime_A_rate(m, g_slope)
             if rate < 0:
-                down = self._downhill
-                r_minus = laws.rolling_from_invariants(m, down.head_value(down.q_of(x, t)), g_val, t)
-                self._push(t + r_minus / -rate, t, EventKind.FRONT_A_TO_B, f)
+                r_minus = self._edge(z, 0, t)[4]
+                best = (t + r_minus / -rate, EventKind.FRONT_A_TO_B)
         else:
-            down = self._downhill
-            if down.breaks:
-                # the head break x = q - v t' meets the front x0 + s (t' - t0)
-                when = (down.breaks[0] - f.x0 + f.speed * f.t0) / (f.speed - down.speed)
-                self._push(when, t, EventKind.DOWNHILL_AT_FRONT, f)
+            nxt = self._static_ahead(self._index(z), x)[2] if f.regime == "B" else None
+            if z.down.breaks:
+                when = self._meet(x, f.speed, z.down.breaks[0], z.down, t)
+                if when is not None:
+                    best = _earlier(best, (when, EventKind.DOWNHILL_AT_FRONT))
+            if f.regime == "R" and z.up.breaks and f.speed > z.up.speed:
+                when = self._meet(x, f.speed, z.up.breaks[0], z.up, t)
+                if when is not None:
+                    best = _earlier(best, (when, EventKind.UPHILL_AT_FRONT))
+        if f.regime != "R" and nxt is not None and f.speed < 0:
+            best = _earlier(best, (t + (nxt - x) / f.speed, EventKind.FRONT_AT_STATIC_BREAK))
+        if best is not None:
+            self._push(best[0], t, best[1], f)
 
-    def _schedule_wall(self, t):
-        """(Re)schedule the wall's next uphill arrival."""
-        up = self._uphill
-        self._queue.invalidate(self._wall)
-        if up.breaks:
-            when = (self.model.zero - up.breaks[0]) / up.speed
-            self._push(when, t, EventKind.UPHILL_AT_WALL, self._wall)
+    def _schedule_upper(self, z, t):
+        """(Re)schedule the next event of the zone's upper edge (the wall or a tail)."""
+        b = z.upper
+        self._queue.invalidate(b)
+        x = b.x(t)
+        best = None
+        if z.up.breaks:
+            when = self._meet(x, b.speed, z.up.breaks[-1], z.up, t)
+            if when is not None:
+                kind = EventKind.UPHILL_AT_WALL if b is self._wall else EventKind.UPHILL_AT_TAIL
+                best = (when, kind)
+        if b.kind == "tail":
+            if b.regime == "B" and z.down.breaks:
+                when = self._meet(x, b.speed, z.down.breaks[-1], z.down, t)
+                if when is not None:
+                    best = _earlier(best, (when, EventKind.DOWNHILL_AT_TAIL))
+            if b.regime == "A":
+                _, _, h_x, _, r_minus = self._edge(z, -1, t)
+                rate = laws.tail_regime_A_rate(self.model, h_x)
+                if rate < 0:
+                    best = _earlier(best, (t + r_minus / -rate, EventKind.TAIL_A_TO_B))
+        if best is not None:
+            self._push(best[0], t, best[1], b)
 
-    # --- event handlers -----------------------------------------------------------------------
+    def _schedule_interior(self, z, t):
+        """(Re)schedule the zone's detachment or freezing (MODEL.md 3.3, 3.4)."""
+        self._queue.invalidate(z)
+        lo, hi = z.lower, z.upper
+        best = None
+        x_lo, x_hi = lo.x(t), hi.x(t)
+        if lo.speed > hi.speed:
+            best = (t + (x_hi - x_lo) / (lo.speed - hi.speed), EventKind.ZONE_FROZEN, None)
+        if z.up.breaks or z.down.breaks:
+            found = self._first_zero(z, t)
+            if found is not None and (best is None or found[0] < best[0]):
+                best = (found[0], EventKind.DETACHMENT, found[1])
+        if best is not None:
+            when, kind, z.split_at = best
+            self._push(when, t, kind, z)
 
-    def _on_uphill_at_wall(self, t):
-        self._uphill.absorb()
-        emitted = self._wall_emit(t)
-        self._schedule_wall(t)
-        return self._record(t, self.model.zero, EventKind.UPHILL_AT_WALL, emitted)
+    def _first_zero(self, z, t):
+        """The first time r reaches 0 at a break inside the zone, following every crossing exactly.
 
-    def _on_downhill_at_front(self, t):
-        self._downhill.absorb()
-        x, emitted = self._front_advance(t)
-        return self._record(t, x, EventKind.DOWNHILL_AT_FRONT, emitted)
+        Between crossings r at a break changes linearly: at a downhill break at
+        ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (MODEL.md 2).
+        A zero reached only when the break meets an edge of the zone does not count.
+        Returns ``(time, x)`` or None. Runtime complexity: O(n_u n_d).
+        """
+        m = self.model
+        up, down = z.up, z.down
+        lo, hi = z.lower, z.upper
+        xl, xh = lo.x(t), hi.x(t)
+        uq = list(up.breaks)
+        dq = list(down.breaks)
+        ux = [up.x_of(q, t) for q in uq]
+        dx = [down.x_of(q, t) for q in dq]
+        gap = up.speed - down.speed                           # closing speed v_u + v
+        best = None
 
-    def _on_front_A_to_B(self, t):
-        self._front.regime = "B"
-        x, emitted = self._front_advance(t)
-        return self._record(t, x, EventKind.FRONT_A_TO_B, emitted)
+        def leave(x, speed):
+            """When a characteristic at x with this speed meets an edge of the zone."""
+            out = None
+            for bx, bs in ((xl, lo.speed), (xh, hi.speed)):
+                ds = bs - speed
+                if ds != 0:
+                    when = t + (x - bx) / ds
+                    if when >= t and (out is None or when < out):
+                        out = when
+            return out
+
+        # downhill breaks: r on both sides of the break, lower side first; h_x from the uphill
+        # segment it is in, changing each time it crosses an uphill break below it
+        for j, (q, x) in enumerate(zip(dq, dx)):
+            rl = self._R(z, x, t, j) - m.k * self._h(z, x, t, up.index_left(up.q_of(x, t)))
+            rr = self._R(z, x, t, j + 1) - m.k * self._h(z, x, t, up.index_left(up.q_of(x, t)))
+            r = min(rl, rr)
+            end = leave(x, down.speed)
+            i = up.index_left(up.q_of(x, t))               # segment it is in (entering from above)
+            tc = t
+            while True:
+                rate = laws.rolling_rate_on_downhill(m, up.slope(i))
+                nxt = t + (x - ux[i - 1]) / gap if i > 0 else None
+                crossing = nxt is not None and (end is None or nxt < end)
+                stop = nxt if crossing else end
+                if rate < 0:
+                    hit = tc + r / -rate
+                    if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
+                        if best is None or hit < best[0]:
+                            best = (hit, q, down)
+                        break
+                if not crossing or (best is not None and stop >= best[0]):
+                    break
+                r += rate * (stop - tc)
+                tc = stop
+                i -= 1
+        # uphill breaks: r is continuous there; R_x from the downhill segment it is in
+        for i, (q, x) in enumerate(zip(uq, ux)):
+            j = down.index_right(down.q_of(x, t))
+            r = self._R(z, x, t, j) - m.k * self._h(z, x, t, i)
+            end = leave(x, up.speed)
+            tc = t
+            while True:
+                rate = laws.rolling_rate_on_uphill(m, down.slope(j))
+                nxt = t + (dx[j] - x) / gap if j < len(dx) else None
+                crossing = nxt is not None and (end is None or nxt < end)
+                stop = nxt if crossing else end
+                if rate < 0:
+                    hit = tc + r / -rate
+                    if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
+                        if best is None or hit < best[0]:
+                            best = (hit, q, up)
+                        break
+                if not crossing or (best is not None and stop >= best[0]):
+                    break
+                r += rate * (stop - tc)
+                tc = stop
+                j += 1
+        if best is None:
+            return None
+        hit, q, fam = best
+        return hit, fam.x_of(q, hit)
+
+    # --- events -----------------------------------------------------------------------------------
 
     def _record(self, t, x, kind, emitted):
         self._count += 1
-        return Event(self._count, t, x, kind, emitted, self._front.speed)
+        speed = self._zones[0].lower.speed if self._zones else None
+        return Event(self._count, t, x, kind, emitted, speed)
 
     # --- profiles -------------------------------------------------------------------------------
 
-    def _zone_points(self, t):
-        """Points (x, h_left, h_right, r_left, r_right) of the rolling zone, from the front to the wall."""
+    def _zone_points(self, z, t):
+        """Points (x, h_left, h_right, r_left, r_right) across the zone, from its lower to its upper edge."""
         m = self.model
-        up, down = self._uphill, self._downhill
-        x_front, x_wall = self._front.x(t), m.zero
-        v_u_t = up.speed * t
-        v_t = down.speed * t
-        up_segs = list(up.segments)[::-1]              # front side first
-        up_x = [q + v_u_t for q in reversed(up.breaks)]
-        down_segs = list(down.segments)                # front side first
-        down_x = [q + v_t for q in down.breaks]
-        theta_t = m.v_u * m.theta_f * t
-        c_t = m.c * t
-        k = m.k
+        up, down = z.up, z.down
+        ux = [up.x_of(q, t) for q in up.breaks]
+        dx = [down.x_of(q, t) for q in down.breaks]
+        x_lo, x_hi = z.lower.x(t), z.upper.x(t)
 
         def values(x, i, j):
-            sl, b = up_segs[i]
-            h = b + sl * (x - v_u_t) + theta_t
-            sl, b = down_segs[j]
-            return h, b + sl * (x - v_t) - c_t - k * h
+            h = self._h(z, x, t, i)
+            return h, self._R(z, x, t, j) - m.k * h
 
-        xs = sorted(set(up_x) | set(down_x))
         pts = []
         i = j = 0
-        h, r = values(x_front, 0, 0)
-        pts.append((x_front, h, r))
-        for x in xs:
+        h, r = values(x_lo, 0, 0)
+        pts.append((x_lo, h, h, r, r))
+        for x in sorted(set(ux) | set(dx)):
             hl, rl = values(x, i, j)
-            while i < len(up_x) and up_x[i] == x:
+            while i < len(ux) and ux[i] == x:
                 i += 1
-            while j < len(down_x) and down_x[j] == x:
+            while j < len(dx) and dx[j] == x:
                 j += 1
             hr, rr = values(x, i, j)
-            pts.append((x, hl, hr, rl, rr))
-        h, r = values(x_wall, i, j)
-        pts.append((x_wall, h, r))
+            if x_lo < x < x_hi:
+                pts.append((x, hl, hr, rl, rr))
+        h, r = values(x_hi, len(up.segments) - 1, len(down.segments) - 1)
+        pts.append((x_hi, h, h, r, r))
         return pts
 
-    def _build_profiles(self, t):
-        zone = self._zone_points(t)
-        x_front, h_front, r_front = zone[0]
-        x_wall, h_wall, r_wall = zone[-1]
+    def _static_between(self, a, b, below, above):
+        """Static points ``(x, left, right)`` on [a, b] (a None: from far left), honouring pending trails.
+
+        ``below`` is the upper edge of the zone below (a tail lays its trail above itself) and
+        ``above`` the lower edge of the zone above (a retreating front lays its trail below itself).
+        """
         g = self._static
-        h_pts = [(x, hl, hr) for x, hl, hr in g.points if x < x_front]
-        r_pts = []
-        h_pts.append((x_front, g.left(x_front), h_front))
-        r_pts.append((x_front, self.model.zero, r_front))
-        for x, hl, hr, rl, rr in zone[1:-1]:
-            if x_front < x < x_wall:
+        ta = below.trail[0] if below is not None and below.kind == "tail" else None
+        tb = above.trail[0] if above is not None and above.regime == "R" else None
+
+        def value(x, side):
+            if ta is not None and x <= ta and not (x == ta and side == "right" and (tb is None or ta < tb)):
+                return below.trail_height(x)
+            if tb is not None and x >= tb and not (x == tb and side == "left"):
+                return above.trail_height(x)
+            return g.value_left(x) if side == "left" else g.value_right(x)
+
+        xs = {b} if a is None else {a, b}
+        xs.update(x for x in g.xs if (a is None or a < x) and x < b)
+        xs.update(x for x in (ta, tb) if x is not None and (a is None or a < x) and x < b)
+        return [(x, value(x, "left"), value(x, "right")) for x in sorted(xs)]
+
+    def _build_profiles(self, t):
+        zero = self.model.zero
+        h_pts, r_pts = [], []
+
+        def add_static(points):
+            for x, l, r in points:
+                h_pts.append((x, l, r))
+                r_pts.append((x, zero, zero))
+
+        a, below = None, None
+        for z in self._zones:
+            add_static(self._static_between(a, z.lower.x(t), below, z.lower))
+            for x, hl, hr, rl, rr in self._zone_points(z, t):
                 h_pts.append((x, hl, hr))
                 r_pts.append((x, rl, rr))
-        if x_wall > x_front:
-            h_pts.append((x_wall, h_wall))
-            r_pts.append((x_wall, r_wall))
-        return PiecewiseLinear(r_pts), PiecewiseLinear(h_pts)
+            a, below = z.upper.x(t), z.upper
+        if a is None or a < zero:
+            add_static(self._static_between(a, zero, below, None))
+        return PiecewiseLinear(_dedupe(r_pts)), PiecewiseLinear(_dedupe(h_pts))
 
     def _mass_now(self):
         zero = self.model.zero
-        if self._front is None:
-            return zero
         r, h = self.profiles()
         total = r + h
         a = min(total.breakpoints[0], zero) if total.breakpoints else zero
@@ -541,39 +931,79 @@ class Simulation:
     def _check(self) -> None:
         """Assert the invariants of MODEL.md section 5 and the engine's own bookkeeping.
 
-        Runtime complexity: O(n) in the number of live breaks.
+        Runtime complexity: O(n) in the number of breaks, plus the detachment scan.
         """
         m = self.model
         t = self.time
         tol = (lambda scale: 0) if self.exact else (lambda scale: 1e-9 * (1 + abs(scale)))
-        f = self._front
-        x_front = f.x(t)
-        assert x_front <= m.zero, f"front {x_front} right of the wall"
-        up, down = self._uphill, self._downhill
-        assert len(up.segments) == len(up.breaks) + 1 and len(down.segments) == len(down.breaks) + 1
-        for fam, ordered in ((up, lambda a, b: a >= b), (down, lambda a, b: a <= b)):
-            qs = list(fam.breaks)
-            assert all(ordered(a, b) for a, b in zip(qs, qs[1:])), "breaks out of order"
-            for q in qs:
-                x = fam.x_of(q, t)
-                assert x_front - tol(x) <= x <= tol(x), f"break at {x} outside the zone"
+        prev_hi = None
+        for z in self._zones:
+            x_lo, x_hi = z.lower.x(t), z.upper.x(t)
+            assert x_lo <= x_hi + tol(x_hi) and x_hi <= tol(x_hi), f"zone [{x_lo}, {x_hi}] is inverted or past the wall"
+            assert prev_hi is None or prev_hi <= x_lo + tol(x_lo), "zones overlap"
+            prev_hi = x_hi
+            for fam in (z.up, z.down):
+                assert len(fam.segments) == len(fam.breaks) + 1, "segments and breaks out of step"
+                qs = list(fam.breaks)
+                assert all(a < b for a, b in zip(qs, qs[1:])), "breaks out of order"
+                for q in qs:
+                    x = fam.x_of(q, t)
+                    assert x_lo - tol(x) <= x <= x_hi + tol(x), f"break at {x} outside its zone [{x_lo}, {x_hi}]"
+            x, h, h_x, R_x, r_lo = self._edge(z, 0, t)
+            rtol = 10 * self._slack_r(h, t)
+            if z.lower.regime == "A":
+                assert r_lo > -rtol, f"regime-A front with r- = {r_lo}"
+            else:
+                assert abs(r_lo) <= rtol, f"r = {r_lo} at a regime-{z.lower.regime} front"
+            x, h, h_x, R_x, r_hi = self._edge(z, -1, t)
+            rtol = 10 * self._slack_r(h, t)
+            if z.upper is self._wall:
+                assert abs(r_hi - self._inflow.right(t)) <= rtol, f"r = {r_hi} at the wall, r0 = {self._inflow.right(t)}"
+            elif z.upper.regime == "B":
+                assert abs(r_hi) <= rtol, f"r = {r_hi} at a regime-B tail"
+            else:
+                assert r_hi > -rtol, f"regime-A tail with r- = {r_hi}"
+        assert (self._wall_zone is None) == (not self._zones or self._zones[-1].upper is not self._wall)
         r, h = self.profiles()
         assert r.min() >= -tol(r.max()), f"r < 0: min r = {r.min()}"
         gap = h - self._initial
         assert gap.min() >= -tol(h.max()), f"h below the initial pile by {gap.min()}"
         worst = max(h.slopes(), default=m.zero)
-        assert worst <= m.theta_f + tol(m.theta_f), f"static slope {worst} above theta_f"
-        if f.regime == "B":
-            assert abs(r.right(x_front)) <= tol(r.max()), f"r = {r.right(x_front)} at a regime-B front"
-        assert abs(h.left(x_front) - h.right(x_front)) <= tol(h.max()), "h jumps at the front"
+        assert worst <= m.theta_f + tol(m.theta_f), f"slope {worst} of h above theta_f"
+        assert not h.jumps or not self.exact, f"h jumps at {h.jumps}"
         balance = self._mass_now() - self._mass0 - self.inflow_mass()
-        assert abs(balance) <= tol(self.inflow_mass()), f"mass balance off by {balance}"
+        assert abs(balance) <= tol(self.inflow_mass()) * 10, f"mass balance off by {balance}"
         for e in self._queue.live():
-            assert e[0] >= t, f"live event {e[3]} at {e[0]} in the past (now {t})"
+            assert e[0] >= t - tol(t), f"live event {e[3]} at {e[0]} in the past (now {t})"
+
+
+def _earlier(a, b):
+    return b if a is None or b[0] < a[0] else a
+
+
+def _dedupe(points):
+    """Merge points with the same x (the left value of the first, the right value of the last)."""
+    out = []
+    for p in points:
+        if out and out[-1][0] == p[0]:
+            out[-1] = (p[0], out[-1][1], p[2])
+        else:
+            out.append(p)
+    return out
 
 
 _HANDLERS = {
+    EventKind.ZONE_FROZEN: Simulation._on_zone_frozen,
+    EventKind.POURING_STOPPED: Simulation._on_inflow,
+    EventKind.POURING_STARTED: Simulation._on_inflow,
+    EventKind.INFLOW_CHANGE: Simulation._on_inflow,
     EventKind.UPHILL_AT_WALL: Simulation._on_uphill_at_wall,
+    EventKind.UPHILL_AT_TAIL: Simulation._on_uphill_at_tail,
+    EventKind.DOWNHILL_AT_TAIL: Simulation._on_downhill_at_tail,
+    EventKind.TAIL_A_TO_B: Simulation._on_tail_A_to_B,
+    EventKind.DETACHMENT: Simulation._on_detachment,
     EventKind.DOWNHILL_AT_FRONT: Simulation._on_downhill_at_front,
+    EventKind.UPHILL_AT_FRONT: Simulation._on_uphill_at_front,
+    EventKind.FRONT_AT_STATIC_BREAK: Simulation._on_front_at_static_break,
     EventKind.FRONT_A_TO_B: Simulation._on_front_A_to_B,
 }

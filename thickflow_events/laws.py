@@ -36,6 +36,13 @@ __all__ = [
     "front_regime_B_advances",
     "front_regime_B_speed",
     "front_emitted_slope",
+    "front_retreat_speed",
+    "frozen_slope",
+    "tail_regime_A_speed",
+    "tail_regime_A_rate",
+    "tail_regime_B_speed",
+    "rolling_rate_on_downhill",
+    "rolling_rate_on_uphill",
 ]
 
 
@@ -112,8 +119,12 @@ def front_regime_A_rate(model, g_slope):
 
 
 def front_regime_B_advances(model, R_x) -> bool:
-    """A regime-B front advances when the arriving downhill slope ``R_x > k theta_f`` (MODEL.md 3.2)."""
-    return R_x > model.k * model.theta_f
+    """A regime-B front advances when the arriving downhill slope ``R_x > k theta_f`` (MODEL.md 3.2).
+
+    In float mode a slope within rounding of ``k theta_f`` counts as equal (the front retreats).
+    """
+    edge = model.k * model.theta_f
+    return R_x > edge + _slack(model, edge)
 
 
 def front_regime_B_speed(model, R_x, g_slope):
@@ -149,3 +160,65 @@ def front_emitted_slope(model, s, g_slope):
     """
     v_u = model.v_u
     return (v_u * model.theta_f - s * g_slope) / (v_u - s)
+
+
+def front_retreat_speed(model, h_x, r_x):
+    """Speed of a retreating regime-B front: ``s = -v + v_u (theta_f - h_x) / r_x`` (MODEL.md 3.2, derived).
+
+    h_x and r_x are the zone's slopes just uphill of the front. The zone dies from its lower end;
+    the law needs ``r_x > 0`` and gives ``s >= v_u`` (``= v_u`` exactly when ``R_x = k theta_f``).
+    """
+    law = "retreating front, regime B (MODEL.md 3.2)"
+    if not r_x > 0:
+        raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} <= 0 just uphill of the front")
+    s = -model.v + model.v_u * (model.theta_f - h_x) / r_x
+    if s < model.v_u - _slack(model, model.v_u):
+        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} below v_u = {model.v_u}")
+    return s
+
+
+def frozen_slope(model, h_x, s):
+    """Slope of the surface a boundary moving at s leaves static: ``h_x + h_t / s`` (MODEL.md 3.2, 3.3).
+
+    ``h_t = -v_u (h_x - theta_f)`` is the zone's deposition rate at the boundary.
+    """
+    return h_x - model.v_u * (h_x - model.theta_f) / s
+
+
+def tail_regime_A_speed(model):
+    """A tail in regime A (r jumps from r- > 0 below to 0 above) moves at ``s = -v`` (MODEL.md 3.3)."""
+    return -model.v
+
+
+def tail_regime_A_rate(model, h_x):
+    """Rate of the jump below a regime-A tail: ``d r-/dt = -v_u (theta_f - h_x)`` (MODEL.md 3.3)."""
+    return -model.v_u * (model.theta_f - h_x)
+
+
+def tail_regime_B_speed(model, h_x, r_x):
+    """Speed of a regime-B tail: ``s = -v + v_u (theta_f - h_x) / r_x`` with ``r_x < 0`` (MODEL.md 3.3).
+
+    The result is below -v (the tail outruns the grains) while h_x < theta_f.
+    """
+    law = "tail, regime B (MODEL.md 3.3)"
+    if not r_x < 0:
+        raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} >= 0 just below the tail")
+    s = -model.v + model.v_u * (model.theta_f - h_x) / r_x
+    if s > -model.v + _slack(model, model.v):
+        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} above -v = {-model.v}")
+    return s
+
+
+def rolling_rate_on_downhill(model, h_x):
+    """Along a downhill line, ``dr/dt = v_u (h_x - theta_f)`` (MODEL.md 2)."""
+    return model.v_u * (h_x - model.theta_f)
+
+
+def rolling_rate_on_uphill(model, R_x):
+    """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f)`` (MODEL.md 2)."""
+    return (model.v + model.v_u) * (R_x - model.k * model.theta_f)
+
+
+def _slack(model, scale):
+    """Rounding allowance in a comparison: 0 in exact mode, a few ulps of ``scale`` in float mode."""
+    return 0 if model.exact else 1e-12 * abs(scale)

@@ -1,0 +1,115 @@
+"""Scenario inputs: the initial static pile and the inflow schedule, checked and converted.
+
+Every check names the argument, the offending value and the fix, and every number goes through
+the model's arithmetic policy (a float in an exact run raises TypeError).
+"""
+
+from __future__ import annotations
+
+from .numbers import positive
+from .piecewise import PiecewiseLinear
+
+__all__ = ["pile_points", "inflow_function"]
+
+
+def _pair(item, name, i):
+    try:
+        a, b = item
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}[{i}] must be a pair (x, h) of numbers (got {item!r})") from None
+    return a, b
+
+
+def pile_points(model, pile):
+    """Check an initial static pile and return its ``(x, h, h)`` points.
+
+    ``pile`` is ``[(x0, h0), ..., (0, hN)]``: x strictly ascending, the last point at the wall
+    x = 0, every segment's slope <= theta_f (nothing above the repose slope can stand). Left of
+    the first point the floor is flat at h0.
+
+    >>> from fractions import Fraction
+    >>> from thickflow_events import ThickFlow
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> pile_points(m, [(-2, 0), (0, 1)])
+    [(Fraction(-2, 1), Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(1, 1), Fraction(1, 1))]
+    >>> pile_points(m, [(-1, 0), (0, 1)])
+    Traceback (most recent call last):
+    ...
+    ValueError: pile segment 0 from (-1, 0) to (0, 1) has slope 1 > theta_f = 1/2; a static pile cannot stand above the repose slope
+    """
+    if isinstance(pile, (str, bytes)) or not hasattr(pile, "__iter__"):
+        raise TypeError(f"pile must be a list of (x, h) pairs ending at x = 0 (got {pile!r})")
+    pts = []
+    for i, item in enumerate(pile):
+        x, h = _pair(item, "pile", i)
+        pts.append((model.number(x, f"pile[{i}] x"), model.number(h, f"pile[{i}] h")))
+    if not pts:
+        raise ValueError("pile must have at least one point, the last one at x = 0 (got [])")
+    for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
+        if not xb > xa:
+            raise ValueError(f"pile x values must be strictly ascending: pile[{i + 1}] x = {xb} "
+                             f"is not above pile[{i}] x = {xa}")
+    if pts[-1][0] != 0:
+        raise ValueError(f"the last pile point must be at the wall x = 0 (got x = {pts[-1][0]}); "
+                         f"add a point (0, h)")
+    for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
+        slope = (hb - ha) / (xb - xa)
+        if slope > model.theta_f:
+            raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
+                             f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope")
+    return [(x, h, h) for x, h in pts]
+
+
+def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
+    """Check the inflow and return r0(t) as a PiecewiseLinear in t.
+
+    ``r0=c`` is shorthand for ``inflow=[(0, c)]``. A schedule ``[(t0, q0), (t1, q1), ...]`` starts
+    at t0 = 0, is linear between points, jumps where a time repeats, and stays constant after the
+    last point. Values must be >= 0.
+
+    >>> from fractions import Fraction
+    >>> from thickflow_events import ThickFlow
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> f = inflow_function(m, inflow=[(0, 1), (5, 1), (5, 0)])
+    >>> f(Fraction(4)), f(Fraction(5)), f(Fraction(9))
+    (Fraction(1, 1), Fraction(0, 1), Fraction(0, 1))
+    """
+    if r0 is not None and inflow is not None:
+        raise ValueError("give either r0=... or inflow=[...], not both")
+    if r0 is None and inflow is None:
+        raise ValueError("give the inflow: r0=<thickness> for a constant inflow, or inflow=[(t, r0), ...]")
+    if r0 is not None:
+        r0 = model.number(r0, "r0")
+        positive(r0, "r0")
+        return PiecewiseLinear([], constant=r0)
+    if isinstance(inflow, (str, bytes)) or not hasattr(inflow, "__iter__"):
+        raise TypeError(f"inflow must be a list of (t, r0) pairs (got {inflow!r})")
+    pts = []
+    for i, item in enumerate(inflow):
+        t, q = _pair(item, "inflow", i)
+        t, q = model.number(t, f"inflow[{i}] t"), model.number(q, f"inflow[{i}] r0")
+        if not q >= 0 or q != q:
+            raise ValueError(f"inflow[{i}] r0 = {q!r} is negative; the inflow must be >= 0 "
+                             f"(write (t, 0) to stop pouring)")
+        if q in (float("inf"),) or t in (float("inf"),) or t != t:
+            raise ValueError(f"inflow[{i}] = ({t!r}, {q!r}) must be finite")
+        pts.append((t, q))
+    if not pts:
+        raise ValueError("inflow must have at least one point (got []); e.g. inflow=[(0, 1)]")
+    if pts[0][0] != 0:
+        raise ValueError(f"the inflow schedule must start at t = 0 (got t = {pts[0][0]}); "
+                         f"write [(0, 0), ({pts[0][0]}, 0), ({pts[0][0]}, q)] to start pouring later")
+    merged = []
+    for i, (t, q) in enumerate(pts):
+        if merged and t < merged[-1][0]:
+            raise ValueError(f"inflow times must not decrease: inflow[{i}] t = {t} comes after "
+                             f"t = {merged[-1][0]}")
+        if merged and t == merged[-1][0]:
+            if merged[-1][3]:
+                raise ValueError(f"inflow time {t} appears more than twice; a jump needs exactly two points")
+            merged[-1] = (t, merged[-1][1], q, True)
+        else:
+            merged.append((t, q, q, False))
+    if merged[0][3]:
+        raise ValueError("the inflow cannot jump at t = 0; start the schedule with the value after the jump")
+    return PiecewiseLinear([(t, a, b) for t, a, b, _ in merged])

@@ -1,0 +1,116 @@
+"""The static profile: the surface of the pile where nothing rolls.
+
+``StaticProfile`` is the one mutable profile of a simulation. It holds the surface that was laid
+down: the initial pile, and the trails that tails and retreating fronts leave behind them. Where a
+zone rolls, its values are stale until the zone leaves static ground there again; the engine only
+reads it ahead of fronts and in the gaps between zones.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_left, bisect_right
+
+from .piecewise import PiecewiseLinear
+
+__all__ = ["StaticProfile"]
+
+
+class StaticProfile:
+    """A continuous or jumping piecewise-linear surface, flat left of its first point.
+
+    ``xs``, ``left`` and ``right`` are parallel lists in ascending x, in the run's number type
+    (Fractions in an exact run: the engine converts every input first).
+
+    >>> from fractions import Fraction as F
+    >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))])
+    >>> g.value_left(F(-1)), g.slope_left(F(-1)), g.break_below(F(-1))
+    (Fraction(1, 2), Fraction(1, 2), Fraction(-2, 1))
+    >>> g.assign(F(-1), F(0), F(1, 4), F(1)); g.value_left(F(-1, 2))
+    Fraction(5, 8)
+    """
+
+    __slots__ = ("xs", "left", "right", "floor")
+
+    def __init__(self, points, floor=None):
+        pts = list(points)
+        self.xs = [p[0] for p in pts]
+        self.left = [p[1] for p in pts]
+        self.right = [p[2] for p in pts]
+        self.floor = floor if floor is not None else self.left[0]
+
+    @classmethod
+    def from_function(cls, f: PiecewiseLinear, zero):
+        pts = list(f.points) or [(zero, f.constant_left, f.constant_left)]
+        return cls(pts, f.constant_left)
+
+    def copy(self) -> "StaticProfile":
+        return StaticProfile(zip(self.xs, self.left, self.right), self.floor)
+
+    def value_left(self, x):
+        """The surface height just left of x. O(log n)."""
+        xs = self.xs
+        i = bisect_left(xs, x)
+        if i == 0:
+            return self.floor
+        if i == len(xs):
+            return self.right[-1]
+        x0, x1 = xs[i - 1], xs[i]
+        y0, y1 = self.right[i - 1], self.left[i]
+        return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+
+    def slope_left(self, x):
+        """The slope of the piece just left of x. O(log n)."""
+        xs = self.xs
+        i = bisect_left(xs, x)
+        if i == 0 or i == len(xs):
+            return self.floor - self.floor
+        return (self.left[i] - self.right[i - 1]) / (xs[i] - xs[i - 1])
+
+    def break_below(self, x):
+        """The largest breakpoint strictly left of x, or None. O(log n)."""
+        i = bisect_left(self.xs, x)
+        return self.xs[i - 1] if i else None
+
+    def assign(self, a, b, ya, yb) -> None:
+        """Lay the straight surface from (a, ya) to (b, yb) over [a, b], keeping the rest.
+
+        The old values just outside [a, b] stay as the outer one-sided limits at a and b.
+        Runtime complexity: O(n).
+        """
+        if a == b:
+            return
+        outer_a, outer_b = self.value_left(a), self._value_right(b)
+        lo = bisect_left(self.xs, a)
+        hi = bisect_right(self.xs, b)
+        self.xs[lo:hi] = [a, b]
+        self.left[lo:hi] = [outer_a, yb]
+        self.right[lo:hi] = [ya, outer_b]
+
+    def value_right(self, x):
+        """The surface height just right of x. O(log n)."""
+        return self._value_right(x)
+
+    def _value_right(self, x):
+        xs = self.xs
+        i = bisect_right(xs, x)
+        if i == 0:
+            return self.floor
+        if i == len(xs):
+            return self.right[-1]
+        x0, x1 = xs[i - 1], xs[i]
+        y0, y1 = self.right[i - 1], self.left[i]
+        return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+
+    def points(self, a, b) -> list:
+        """The surface on [a, b] as ``(x, left, right)`` points, ends included. O(n)."""
+        lo = bisect_right(self.xs, a)
+        hi = bisect_left(self.xs, b)
+        pts = [(a, self.value_left(a), self._value_right(a))]
+        pts += [(self.xs[i], self.left[i], self.right[i]) for i in range(lo, hi)]
+        if b != a:
+            pts.append((b, self.value_left(b), self._value_right(b)))
+        return pts
+
+    def function(self) -> PiecewiseLinear:
+        """The whole surface as a PiecewiseLinear (constant right of its last point)."""
+        return PiecewiseLinear(list(zip(self.xs, self.left, self.right)))
