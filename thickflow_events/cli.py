@@ -5,6 +5,15 @@
 10 periods in exact arithmetic, then a summary: the layer width lambda, the stall positions and the
 slope against the paper's eq. (12). Every number comes from the engine; the paper's closed forms
 (``thickflow_events.analytic``) appear only in the columns that compare with them.
+
+``thickflow figure {1,2,3,layers} -o FILE`` draws the paper's Figs. 1-3 or the pile's internal
+layers from the engine (PNG or SVG by the suffix; needs ``pip install 'thickflow_events[plot]'``).
+
+``thickflow sweep --v 1/10,3/10 --r0 1,2 --stall 100 -o out.csv`` runs a grid of parameters (the
+product of the comma-separated lists) and writes a CSV of what the engine measures at the Nth
+stall: the layer width lambda (the spacing of the last two stalls), the front, the slopes and the
+height at the wall, the time; exact values as p/q strings. ``--workers N`` runs the points in a
+pool of N processes.
 """
 
 from __future__ import annotations
@@ -23,6 +32,8 @@ from .model import ThickFlow
 
 __all__ = ["main"]
 
+_PLOT_HINT = "pip install 'thickflow_events[plot]'"
+
 PAPER = {"v": Fraction(3, 10), "vu": Fraction(1), "theta": Fraction(1, 2), "r0": Fraction(1)}
 
 
@@ -39,6 +50,42 @@ def _number(text: str):
     except (ValueError, ZeroDivisionError):
         raise argparse.ArgumentTypeError(
             f"{text!r} is not a number; write a rational like 3/10 or a float like 0.3") from None
+
+
+def _number_list(text: str):
+    """Parse a comma-separated list of numbers: '1/10,3/10,0.5'.
+
+    >>> _number_list("1/10, 2")
+    [Fraction(1, 10), Fraction(2, 1)]
+    """
+    items = [item.strip() for item in text.split(",")]
+    if not all(items):
+        raise argparse.ArgumentTypeError(f"{text!r} has an empty item; write a list like 1/10,3/10,1/2")
+    return [_number(item) for item in items]
+
+
+def _stall_list(text: str):
+    """Parse a comma-separated list of stall numbers >= 1: '10,100'."""
+    out = []
+    for item in text.split(","):
+        try:
+            n = int(item.strip())
+        except ValueError:
+            n = 0
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{item.strip()!r} is not a whole number >= 1")
+        out.append(n)
+    return out
+
+
+def _positive_int(text: str):
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number >= 1")
+    return n
 
 
 def _show(value) -> str:
@@ -71,7 +118,94 @@ def _parser() -> argparse.ArgumentParser:
     span.add_argument("--until", type=_number, help="run until this time")
     run.add_argument("--format", choices=("table", "csv", "json"), default="table")
     run.add_argument("-o", "--output", help="write to this file instead of standard output")
+
+    fig = sub.add_parser("figure", help="draw the paper's Fig. 1, 2 or 3, or the pile's layers, to PNG or SVG")
+    fig.add_argument("which", choices=("1", "2", "3", "layers"),
+                     help="1: profiles over one period; 2: space-time diagram; 3: slope against time; "
+                          "layers: the isochrones inside the pile")
+    fig.add_argument("-o", "--output", required=True, help="the image file, ending in .png or .svg")
+    fig.add_argument("--v", type=_number, default=PAPER["v"], help="rolling speed v (default 3/10)")
+    fig.add_argument("--vu", type=_number, default=PAPER["vu"], help="uphill speed v_u (default 1)")
+    fig.add_argument("--theta", type=_number, default=PAPER["theta"], help="repose slope theta_f (default 1/2)")
+    fig.add_argument("--r0", type=_number, default=PAPER["r0"], help="inflow thickness r0 (default 1)")
+    fig.add_argument("--periods", type=_positive_int,
+                     help="periods drawn by figures 2, 3 and layers (defaults 4, 6, 6)")
+    fig.add_argument("--period", type=_positive_int, default=1, help="the period figure 1 shows (default 1)")
+
+    sw = sub.add_parser("sweep", help="measure the engine at the Nth stall over a grid of parameters; write CSV")
+    sw.add_argument("--v", type=_number_list, default=[PAPER["v"]], help="list of v (default 3/10)")
+    sw.add_argument("--vu", type=_number_list, default=[PAPER["vu"]], help="list of v_u (default 1)")
+    sw.add_argument("--theta", type=_number_list, default=[PAPER["theta"]], help="list of theta_f (default 1/2)")
+    sw.add_argument("--r0", type=_number_list, default=[PAPER["r0"]], help="list of r0 (default 1)")
+    sw.add_argument("--stall", type=_stall_list, default=[10], help="list of stall numbers N (default 10)")
+    sw.add_argument("--observables", help="comma-separated observables (default: layer_width, front, "
+                                          "wall_slope, emitted_slope, wall_height, time)")
+    mode = sw.add_mutually_exclusive_group()
+    mode.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
+                      help="exact rational arithmetic (the default when every value is rational)")
+    mode.add_argument("--float", dest="exact", action="store_const", const=False,
+                      help="float arithmetic (the default when any value is a float)")
+    sw.add_argument("--workers", type=_positive_int, help="run the points in a pool of this many processes")
+    sw.add_argument("-o", "--output", help="write the CSV to this file instead of standard output")
     return p
+
+
+def _cmd_figure(args, parser) -> int:
+    import os
+    suffix = os.path.splitext(args.output)[1].lower()
+    if suffix not in (".png", ".svg"):
+        parser.exit(2, f"thickflow figure: error: argument -o/--output: {args.output!r} must end in .png or .svg\n")
+    if args.which == "1" and args.periods is not None:
+        parser.exit(2, "thickflow figure: error: argument --periods: figure 1 shows one period; "
+                       "choose it with --period\n")
+    try:
+        from . import plot
+        plot.require_matplotlib()
+    except ImportError:
+        parser.exit(2, f"thickflow figure: error: drawing needs matplotlib; install it with: "
+                       f"{_PLOT_HINT}\n")
+    values = (args.v, args.vu, args.theta, args.r0)
+    exact = None if not any(isinstance(x, float) for x in values) else False
+    model = ThickFlow(args.v, args.vu, args.theta, exact=exact)
+    r0 = model.number(args.r0, "--r0")
+    if args.which == "1":
+        fig = plot.figure1(model, r0, period=args.period)
+    elif args.which == "2":
+        fig = plot.figure2(model, r0, periods=args.periods or 4)
+    elif args.which == "3":
+        fig = plot.figure3(model, r0, periods=args.periods or 6)
+    else:
+        fig = plot.layers_figure(model, r0, periods=args.periods or 6)
+    plot.save(fig, args.output)
+    sys.stdout.write(f"wrote {args.output}\n")
+    return 0
+
+
+def _cmd_sweep(args, parser) -> int:
+    from . import sweep as sweeping
+    grid = {"v": args.v, "v_u": args.vu, "theta_f": args.theta, "r0": args.r0, "stall": args.stall}
+    exact = args.exact
+    if exact is None and any(isinstance(x, float) for vals in grid.values() for x in vals):
+        exact = False
+    observables = sweeping.DEFAULT_OBSERVABLES
+    if args.observables:
+        observables = [name.strip() for name in args.observables.split(",")]
+        unknown = [name for name in observables if name not in sweeping.OBSERVABLES]
+        if unknown:
+            parser.exit(2, f"thickflow sweep: error: argument --observables: unknown {unknown[0]!r}; "
+                           f"choose from {', '.join(sweeping.OBSERVABLES)}\n")
+    if args.workers:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=args.workers) as pool:
+            rows = sweeping.sweep(grid, observables, executor=pool, exact=exact)
+    else:
+        rows = sweeping.sweep(grid, observables, exact=exact)
+    if args.output:
+        with open(args.output, "w", encoding="utf-8", newline="") as fh:
+            sweeping.write_csv(rows, fh)
+    else:
+        sweeping.write_csv(rows, sys.stdout)
+    return 0
 
 
 def _simulate(args):
@@ -199,6 +333,10 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
+        if args.command == "figure":
+            return _cmd_figure(args, parser)
+        if args.command == "sweep":
+            return _cmd_sweep(args, parser)
         return _cmd_run(args)
     except (ValueError, TypeError) as exc:
         parser.exit(2, f"thickflow {args.command}: error: {exc}\n")

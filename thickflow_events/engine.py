@@ -849,7 +849,11 @@ class Simulation:
     # --- profiles -------------------------------------------------------------------------------
 
     def _zone_points(self, z, t):
-        """Points (x, h_left, h_right, r_left, r_right) across the zone, from its lower to its upper edge."""
+        """Points (x, h_left, h_right, r_left, r_right) across the zone, from its lower to its upper edge.
+
+        Breaks sitting exactly on an edge count on the side they are on, so a jump at the wall just
+        emitted shows as a jump there.
+        """
         m = self.model
         up, down = z.up, z.down
         ux = [up.x_of(q, t) for q in up.breaks]
@@ -862,19 +866,14 @@ class Simulation:
 
         pts = []
         i = j = 0
-        h, r = values(x_lo, 0, 0)
-        pts.append((x_lo, h, h, r, r))
-        for x in sorted(set(ux) | set(dx)):
+        for x in sorted({x_lo, x_hi, *ux, *dx}):
             hl, rl = values(x, i, j)
             while i < len(ux) and ux[i] == x:
                 i += 1
             while j < len(dx) and dx[j] == x:
                 j += 1
             hr, rr = values(x, i, j)
-            if x_lo < x < x_hi:
-                pts.append((x, hl, hr, rl, rr))
-        h, r = values(x_hi, len(up.segments) - 1, len(down.segments) - 1)
-        pts.append((x_hi, h, h, r, r))
+            pts.append((x, hl, hr, rl, rr))
         return pts
 
     def _static_between(self, a, b, below, above):
@@ -888,9 +887,9 @@ class Simulation:
         tb = above.trail[0] if above is not None and above.regime == "R" else None
 
         def value(x, side):
-            if ta is not None and x <= ta and not (x == ta and side == "right" and (tb is None or ta < tb)):
+            if ta is not None and x <= ta:
                 return below.trail_height(x)
-            if tb is not None and x >= tb and not (x == tb and side == "left"):
+            if tb is not None and x >= tb:
                 return above.trail_height(x)
             return g.value_left(x) if side == "left" else g.value_right(x)
 
@@ -917,7 +916,10 @@ class Simulation:
             a, below = z.upper.x(t), z.upper
         if a is None or a < zero:
             add_static(self._static_between(a, zero, below, None))
-        return PiecewiseLinear(_dedupe(r_pts)), PiecewiseLinear(_dedupe(h_pts))
+        h_pts = _dedupe(h_pts)
+        x, hl, _ = h_pts[-1]
+        h_pts[-1] = (x, hl, hl)                 # nothing lies beyond the wall
+        return PiecewiseLinear(_dedupe(r_pts)), PiecewiseLinear(h_pts)
 
     def _mass_now(self):
         zero = self.model.zero
@@ -952,7 +954,7 @@ class Simulation:
             x, h, h_x, R_x, r_lo = self._edge(z, 0, t)
             rtol = 10 * self._slack_r(h, t)
             if z.lower.regime == "A":
-                assert r_lo > -rtol, f"regime-A front with r- = {r_lo}"
+                assert r_lo >= -rtol, f"regime-A front with r- = {r_lo}"
             else:
                 assert abs(r_lo) <= rtol, f"r = {r_lo} at a regime-{z.lower.regime} front"
             x, h, h_x, R_x, r_hi = self._edge(z, -1, t)
@@ -962,7 +964,7 @@ class Simulation:
             elif z.upper.regime == "B":
                 assert abs(r_hi) <= rtol, f"r = {r_hi} at a regime-B tail"
             else:
-                assert r_hi > -rtol, f"regime-A tail with r- = {r_hi}"
+                assert r_hi >= -rtol, f"regime-A tail with r- = {r_hi}"
         assert (self._wall_zone is None) == (not self._zones or self._zones[-1].upper is not self._wall)
         r, h = self.profiles()
         assert r.min() >= -tol(r.max()), f"r < 0: min r = {r.min()}"

@@ -139,8 +139,8 @@ def front_regime_B_speed(model, R_x, g_slope):
     >>> front_regime_B_speed(m, m.k * m.theta_f * (1 + m.k), 0)
     Fraction(-3, 23)
 
-    The law holds for ``R_x > k theta_f``, where it gives a speed in (-v, 0); anything else raises
-    ``UnsupportedRegimeError``.
+    The law holds for ``R_x > k theta_f``, where it gives a speed in (-v, 0), or exactly -v over a
+    critical slope ``g' = theta_f``; anything else raises ``UnsupportedRegimeError``.
     """
     v, k, theta_f = model.v, model.k, model.theta_f
     law = "advancing front, regime B (MODEL.md 3.2)"
@@ -148,8 +148,8 @@ def front_regime_B_speed(model, R_x, g_slope):
         raise UnsupportedRegimeError(
             law=law, detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {k * theta_f}")
     s = v * (k * theta_f - R_x) / (R_x - k * g_slope)
-    if not -v < s < 0:
-        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} outside (-v, 0)")
+    if not -v <= s < 0:
+        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} outside [-v, 0)")
     return s
 
 
