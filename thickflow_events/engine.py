@@ -856,9 +856,10 @@ class Simulation:
         """
         m = self.model
         up, down = z.up, z.down
-        ux = [up.x_of(q, t) for q in up.breaks]
-        dx = [down.x_of(q, t) for q in down.breaks]
         x_lo, x_hi = z.lower.x(t), z.upper.x(t)
+        # in float mode a break can sit a rounding error outside its zone: put it on the edge
+        ux = [min(max(up.x_of(q, t), x_lo), x_hi) for q in up.breaks]
+        dx = [min(max(down.x_of(q, t), x_lo), x_hi) for q in down.breaks]
 
         def values(x, i, j):
             h = self._h(z, x, t, i)
