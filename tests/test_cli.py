@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from fractions import Fraction
 
 import pytest
 
@@ -56,3 +57,110 @@ def test_console_script_is_installed():
     proc = subprocess.run([sys.executable, "-m", "thickflow_events.cli", "run", "--periods", "1"],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and "front_A_to_B" in proc.stdout
+
+
+# --- thickflow figure -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("which", ["1", "2", "3", "layers"])
+def test_figure_writes_a_png(capsys, tmp_path, which):
+    """`thickflow figure {1,2,3,layers} -o FILE.png` writes a real PNG of some size."""
+    out = tmp_path / f"fig{which}.png"
+    code, text, _ = run(capsys, "figure", which, "-o", str(out), "--periods" if which != "1" else "--period", "2")
+    assert code == 0 and str(out) in text
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+
+
+def test_figure_writes_svg_by_suffix(capsys, tmp_path):
+    """An .svg suffix writes SVG, with the parameters given as flags (floats allowed)."""
+    out = tmp_path / "fig2.svg"
+    code, _, _ = run(capsys, "figure", "2", "-o", str(out), "--v", "0.3", "--vu", "1.0", "--theta", "0.5",
+                     "--r0", "2.0", "--periods", "3")
+    assert code == 0 and "<svg" in out.read_text()
+
+
+@pytest.mark.parametrize("argv,word", [
+    (["figure", "2", "-o", "fig.pdf"], "-o"),
+    (["figure", "2"], "-o"),
+    (["figure", "4", "-o", "fig.png"], "which"),
+    (["figure", "2", "-o", "fig.png", "--v", "-1"], "v"),
+    (["figure", "2", "-o", "fig.png", "--periods", "0"], "--periods"),
+    (["figure", "1", "-o", "fig.png", "--periods", "3"], "--periods"),
+    (["figure", "3", "-o", "fig.png", "--theta", "abc"], "--theta"),
+])
+def test_figure_bad_values_exit_2_naming_them(capsys, tmp_path, monkeypatch, argv, word):
+    """A bad suffix, figure, value or flag exits with code 2 and a message naming it; nothing is written."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    assert word in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
+
+
+def test_figure_without_matplotlib_says_how_to_install_it(capsys, tmp_path, monkeypatch):
+    """Without matplotlib, `thickflow figure` exits 2 with `pip install 'thickflow_events[plot]'`."""
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    monkeypatch.setitem(sys.modules, "matplotlib.figure", None)
+    with pytest.raises(SystemExit) as info:
+        main(["figure", "2", "-o", str(tmp_path / "fig.png")])
+    assert info.value.code == 2
+    assert "pip install 'thickflow_events[plot]'" in capsys.readouterr().err
+    assert not (tmp_path / "fig.png").exists()
+
+
+# --- thickflow sweep --------------------------------------------------------------------------------
+
+SWEEP = ["sweep", "--v", "1/10,3/10,1/2", "--vu", "1", "--theta", "1/2", "--r0", "1,2", "--stall", "100"]
+
+
+def test_sweep_writes_exact_csv(capsys, tmp_path):
+    """`thickflow sweep` writes one CSV row per grid point, the engine's measures as exact p/q strings."""
+    import csv
+
+    from thickflow_events.analytic import PouringSolution
+    out = tmp_path / "out.csv"
+    code, _, _ = run(capsys, *SWEEP, "-o", str(out))
+    assert code == 0
+    rows = list(csv.DictReader(out.open()))
+    assert [(r["v"], r["r0"]) for r in rows] == [("1/10", "1"), ("1/10", "2"), ("3/10", "1"), ("3/10", "2"),
+                                                 ("1/2", "1"), ("1/2", "2")]
+    for r in rows:
+        sol = PouringSolution(Fraction(r["v"]), Fraction(r["v_u"]), Fraction(r["theta_f"]), Fraction(r["r0"]))
+        assert Fraction(r["layer_width"]) == sol.layer_width
+        assert Fraction(r["front"]) == sol.stall_position(100)
+        assert Fraction(r["wall_slope"]) == sol.slope(100)
+        assert r["stall"] == "100" and "." not in r["wall_slope"]
+    assert rows[2]["layer_width"] == "13/5" and rows[2]["front"] == "-260"
+
+
+def test_sweep_with_workers_gives_the_same_csv(capsys):
+    """--workers N runs the points in a process pool and prints the same CSV as a serial run."""
+    code, serial, _ = run(capsys, *SWEEP)
+    code2, parallel, _ = run(capsys, *SWEEP, "--workers", "2")
+    assert code == code2 == 0 and serial == parallel and serial.count("\n") == 7
+
+
+def test_sweep_observables_and_float_mode(capsys):
+    """--observables picks the columns; a float value makes a float sweep."""
+    code, out, _ = run(capsys, "sweep", "--v", "0.3", "--stall", "2,3", "--observables", "mass,events")
+    lines = out.splitlines()
+    assert code == 0 and lines[0] == "v,v_u,theta_f,r0,stall,mass,events"
+    assert lines[1].startswith("0.3,1.0,0.5,1.0,2,") and lines[1].endswith(",3")
+
+
+@pytest.mark.parametrize("argv,word", [
+    (["sweep", "--v", "1/10,x"], "--v"),
+    (["sweep", "--r0", "1,,2"], "--r0"),
+    (["sweep", "--stall", "0"], "--stall"),
+    (["sweep", "--workers", "0"], "--workers"),
+    (["sweep", "--observables", "lambda"], "--observables"),
+    (["sweep", "--theta=-1/2"], "theta_f"),
+    (["sweep", "--bogus", "1"], "--bogus"),
+])
+def test_sweep_bad_values_exit_2_naming_them(capsys, argv, word):
+    """A bad flag or value exits with code 2 and a message naming it."""
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    assert word in capsys.readouterr().err

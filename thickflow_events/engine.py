@@ -443,6 +443,11 @@ class Simulation:
         before, after = f.left(t), f.right(t)
         z = self._wall_zone
         kind, emitted = None, None
+        if after == 0 and f.slope(t) > 0:
+            raise UnsupportedRegimeError(
+                law="birth of a zone at the wall (MODEL.md 3.3)",
+                detail="the inflow ramps up continuously from 0; the laws give a front born in regime "
+                       "A by a jump of r0 only: start the pouring with a jump")
         if z is not None:
             if after > 0:
                 emitted = self._wall_emit(z, t, jump=before != after)
@@ -454,11 +459,6 @@ class Simulation:
         elif after > 0 and before == 0:
             emitted = self._birth(t)
             kind = EventKind.POURING_STARTED
-        elif after == 0 and f.slope(t) > 0:
-            raise UnsupportedRegimeError(
-                law="birth of a zone at the wall (MODEL.md 3.3)",
-                detail="the inflow ramps up continuously from 0; the laws give a front born in regime "
-                       "A by a jump of r0 only: start the pouring with a jump")
         self._schedule_inflow(t)
         return None if kind is None else self._record(t, m.zero, kind, emitted)
 
@@ -586,12 +586,22 @@ class Simulation:
         return self._record(t, z.upper.x(t), EventKind.TAIL_A_TO_B, None)
 
     def _commit_trail(self, b, x, h):
-        """Write the static surface a boundary laid since its anchor into the static profile."""
+        """Write the static surface a boundary laid since its anchor into the static profile.
+
+        A tail's trail is written only up to the front of the zone above it: that front has
+        rolled over the rest of it since.
+        """
         if b.trail is None:
             return
-        tx, th, _ = b.trail
+        tx, th, slope = b.trail
         if x < tx:
-            self._static.assign(x, tx, h, th)
+            zi = self._index(b.zone)
+            if zi + 1 < len(self._zones):
+                top = self._zones[zi + 1].lower.x(self.time)
+                if top < tx:
+                    tx, th = top, b.trail_height(top)
+            if x < tx:
+                self._static.assign(x, tx, h, th)
         elif x > tx:
             self._static.assign(tx, x, th, h)
 
@@ -777,14 +787,13 @@ class Simulation:
         best = None
 
         def leave(x, speed):
-            """When a characteristic at x with this speed meets an edge of the zone."""
+            """When a characteristic at x with this speed meets an edge that comes toward it."""
             out = None
-            for bx, bs in ((xl, lo.speed), (xh, hi.speed)):
-                ds = bs - speed
-                if ds != 0:
-                    when = t + (x - bx) / ds
-                    if when >= t and (out is None or when < out):
-                        out = when
+            if lo.speed > speed:
+                out = t + (x - xl) / (lo.speed - speed)
+            if hi.speed < speed:
+                when = t + (xh - x) / (speed - hi.speed)
+                out = when if out is None or when < out else out
             return out
 
         # downhill breaks: r on both sides of the break, lower side first; h_x from the uphill
