@@ -491,6 +491,8 @@ class Simulation:
         f = z.lower
         zi = self._index(z)
         x, h, h_x, R_x, r_front = self._edge(z, 0, t)
+        if zi > 0:
+            self._clip_trail(self._zones[zi - 1].upper, min(f.x0, x))
         self._commit_trail(f, x, h)
         if f.regime != "A" and r_front > self._slack_r(h, t):
             f.regime = "A"                       # a downhill jump arrived (MODEL.md 3.2)
@@ -585,6 +587,11 @@ class Simulation:
         self._tail_set(z, t)
         return self._record(t, z.upper.x(t), EventKind.TAIL_A_TO_B, None)
 
+    def _clip_trail(self, tail, low):
+        """The front above rolled down to ``low`` over the tail's pending trail: the trail now starts there."""
+        if tail.kind == "tail" and low < tail.trail[0]:
+            tail.trail = (low, tail.trail_height(low), tail.trail[2])
+
     def _commit_trail(self, b, x, h):
         """Write the static surface a boundary laid since its anchor into the static profile.
 
@@ -640,6 +647,9 @@ class Simulation:
             raise UnsupportedRegimeError(law="zone at the inflow wall (MODEL.md 3.1)",
                                          detail=f"a front reached the wall while r0 = {self._inflow.right(t)} > 0")
         h = self._h(z, x, t, 0)
+        zi = self._index(z)
+        if zi > 0:
+            self._clip_trail(self._zones[zi - 1].upper, min(z.lower.x0, x))
         for b in (z.lower, z.upper):
             self._commit_trail(b, x, h)
         z.up.close_all(t)
