@@ -794,6 +794,9 @@ class Simulation:
         ux = [up.x_of(q, t) for q in uq]
         dx = [down.x_of(q, t) for q in dq]
         gap = up.speed - down.speed                           # closing speed v_u + v
+        # jumps carried by the breaks, constant along them: [h] at uphill, [R] at downhill breaks
+        h_jump = [up.value(i + 1, q) - up.value(i, q) for i, q in enumerate(uq)]
+        R_jump = [down.value(j + 1, q) - down.value(j, q) for j, q in enumerate(dq)]
         best = None
 
         def leave(x, speed):
@@ -828,7 +831,7 @@ class Simulation:
                         break
                 if not crossing or (best is not None and stop >= best[0]):
                     break
-                r += rate * (stop - tc)
+                r += rate * (stop - tc) + m.k * h_jump[i - 1]
                 tc = stop
                 i -= 1
         # uphill breaks: r is continuous there; R_x from the downhill segment it is in
@@ -850,7 +853,7 @@ class Simulation:
                         break
                 if not crossing or (best is not None and stop >= best[0]):
                     break
-                r += rate * (stop - tc)
+                r += rate * (stop - tc) + R_jump[j]
                 tc = stop
                 j += 1
         if best is None:
