@@ -400,6 +400,7 @@ class Simulation:
         g_val, g_slope, _ = self._static_ahead(zi, x)
         s = laws.front_regime_A_speed(m)
         front = Boundary("front", "A", x, t, s, self._track)
+        front.ahead = g_slope
         up = Family("uphill", laws.uphill_speed(m), self._ended_breaks)
         down = Family("downhill", laws.downhill_speed(m), self._ended_breaks)
         sigma = laws.front_emitted_slope(m, s, g_slope)
@@ -510,6 +511,7 @@ class Simulation:
             f.regime = "R"
             s = laws.front_retreat_speed(m, h_x, R_x - m.k * h_x)
         f.anchor(x, t, s)
+        f.ahead = None if f.regime == "R" else g_slope
         if f.regime == "R":
             f.trail = (x, h, laws.frozen_slope(m, h_x, s))
         else:
@@ -732,7 +734,9 @@ class Simulation:
                 when = self._meet(x, f.speed, z.up.breaks[0], z.up, t)
                 if when is not None:
                     best = _earlier(best, (when, EventKind.UPHILL_AT_FRONT))
-        if f.regime != "R" and nxt is not None and f.speed < 0:
+        if f.regime != "R" and self._static_ahead(self._index(z), x)[1] != f.ahead:
+            best = (t, EventKind.FRONT_AT_STATIC_BREAK)     # it sits on a break it has not yet read
+        elif f.regime != "R" and nxt is not None and f.speed < 0:
             best = _earlier(best, (t + (nxt - x) / f.speed, EventKind.FRONT_AT_STATIC_BREAK))
         if best is not None:
             self._push(best[0], t, best[1], f)

@@ -211,13 +211,15 @@ class Boundary:
     ``(x, h, slope)`` for a boundary that leaves static ground behind it (a tail or a retreating
     front): the static surface since the anchor is the line through (x, h) with that slope.
     ``version`` invalidates its queued events. ``path`` collects (t, x) vertices when tracking.
-    ``zone`` is the zone it bounds (None for the wall while nothing rolls there).
+    ``zone`` is the zone it bounds (None for the wall while nothing rolls there). ``ahead`` is the
+    static slope an advancing front's motion was set with.
     """
 
-    __slots__ = ("kind", "regime", "x0", "t0", "speed", "trail", "version", "path", "zone")
+    __slots__ = ("kind", "regime", "x0", "t0", "speed", "trail", "version", "path", "zone", "ahead")
 
     def __init__(self, kind: str, regime, x0, t0, speed, track: bool = False):
         self.zone = None
+        self.ahead = None
         self.kind = kind
         self.regime = regime
         self.x0, self.t0, self.speed = x0, t0, speed

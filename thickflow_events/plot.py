@@ -1,0 +1,721 @@
+"""Figures drawn from the engine's exact data: the paper's Figs. 1-3, space-time diagrams, layers.
+
+Needs matplotlib (``pip install 'thickflow_events[plot]'``). The core package never imports it:
+this module imports it only inside the drawing functions, and builds every figure as a bare
+``matplotlib.figure.Figure`` (no pyplot, no global state, no display needed: PNG goes through
+Agg). Each drawing function returns its Figure; save it with ``fig.savefig(path)`` or ``save``.
+In a notebook, run ``%matplotlib inline`` once so that a returned Figure shows.
+
+What is drawn is the engine's data, exactly, converted to float only at the last step:
+
+- profiles are the exact ``PiecewiseLinear`` functions of ``sim.profiles()``, drawn through their
+  own vertices (``polyline``), never sampled on a grid;
+- characteristics are straight segments between their exact end points (``break_paths``), and the
+  front, tail and wall are polylines through their exact vertices (``boundary_paths``);
+- rolling zones are trapezoids between consecutive events (``record_spacetime``): between events
+  every boundary moves straight, so two samples of ``sim.zones()`` per interval fix them exactly.
+
+The paper's closed forms (``thickflow_events.analytic``) are used only for overlays that say so in
+their labels.
+
+>>> from fractions import Fraction
+>>> import thickflow_events as tfe
+>>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
+>>> rec = record_spacetime(sim, events=3)          # up to t_3, the second stall
+>>> [(p.family, p.t0, p.x0, p.t1, p.x1) for p in rec.breaks if p.absorbed]
+[('uphill', Fraction(26, 3), Fraction(-13, 5), Fraction(169, 15), Fraction(0, 1)), ('downhill', Fraction(169, 15), Fraction(0, 1), Fraction(143, 5), Fraction(-26, 5))]
+>>> fig = spacetime(rec)
+>>> sorted(line.get_gid() for line in fig.axes[0].lines)
+['downhill', 'front', 'uphill', 'wall']
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Any
+
+from .engine import EventKind, Simulation
+from .model import ThickFlow
+from .stratigraphy import stratigraphy
+
+__all__ = [
+    "figure1", "figure2", "figure3", "spacetime", "profiles_at", "layers_figure", "save",
+    "record_spacetime", "SpaceTime", "ZonePatch", "break_paths", "boundary_paths", "polyline",
+    "slope_runs", "stage_times", "require_matplotlib", "INSTALL_HINT",
+]
+
+INSTALL_HINT = "pip install 'thickflow_events[plot]'"
+"""What to run when matplotlib is missing."""
+
+_STALL_KINDS = (EventKind.FRONT_A_TO_B, EventKind.DOWNHILL_AT_FRONT)
+_STYLE = {
+    "uphill": {"color": "tab:red", "linestyle": "-", "linewidth": 1.0},
+    "downhill": {"color": "tab:blue", "linestyle": "--", "linewidth": 1.0},
+    "front": {"color": "black", "linestyle": "-", "linewidth": 2.0},
+    "tail": {"color": "black", "linestyle": "-.", "linewidth": 2.0},
+    "wall": {"color": "0.4", "linestyle": "-", "linewidth": 3.0},
+}
+_LABEL = {
+    "uphill": "uphill break, speed +v_u (breaks of r and h)",
+    "downhill": "downhill break, speed -v (break of r only)",
+    "front": "front",
+    "tail": "tail",
+    "wall": "inflow wall",
+}
+
+
+def require_matplotlib():
+    """Import matplotlib and return its ``Figure`` class; without it, ImportError saying how to install it."""
+    try:
+        import matplotlib  # noqa: F401
+        from matplotlib.figure import Figure
+    except ImportError as exc:  # pragma: no cover - exercised through the CLI test
+        raise ImportError(f"plotting needs matplotlib; install it with: {INSTALL_HINT}") from exc
+    return Figure
+
+
+# --- exact data ---------------------------------------------------------------------------------
+
+def polyline(f, a, b):
+    """The exact vertices ``(xs, ys)`` of the piecewise-linear ``f`` on ``[a, b]``, for drawing.
+
+    Both one-sided values appear at a jump (two vertices with the same x). No sampling: straight
+    lines between these vertices are exactly ``f``. Runtime complexity: O(n).
+
+    >>> from thickflow_events import PiecewiseLinear
+    >>> f = PiecewiseLinear([(-2, 0), (-1, 1, 3), (0, 4)])
+    >>> polyline(f, -3, 0)
+    ([-3, -2, -1, -1, 0], [0, 0, 1, 3, 4])
+    """
+    if not a < b:
+        raise ValueError(f"the interval [a, b] must have a < b (got a = {a!r}, b = {b!r})")
+    xs, ys = [a], [f.right(a)]
+    for x, yl, yr in f.points:
+        if a < x < b:
+            xs.append(x)
+            ys.append(yl)
+            if yr != yl:
+                xs.append(x)
+                ys.append(yr)
+    xs.append(b)
+    ys.append(f.left(b))
+    return xs, ys
+
+
+@dataclass(frozen=True, slots=True)
+class _BreakPath:
+    """Fallback record with the fields of the engine's ``BreakPath``."""
+
+    family: str
+    t0: Any
+    x0: Any
+    t1: Any
+    x1: Any
+    absorbed: bool
+
+
+@dataclass(frozen=True, slots=True)
+class _BoundaryPath:
+    """Fallback record with the fields of the engine's ``BoundaryPath``."""
+
+    kind: str
+    points: tuple
+
+
+def _need_history(sim, what):
+    if getattr(sim, "history", None) is None:
+        raise ValueError(f"{what} need the run's history: build the simulation with "
+                         f"Simulation(model, r0=..., history=True)")
+
+
+def break_paths(sim) -> list:
+    """The paths of every break so far: ``sim.break_paths()``, records with ``family``
+    ('uphill' or 'downhill'), ``t0, x0, t1, x1`` (exact end points) and ``absorbed``.
+
+    Needs ``history=True``. Breaks still in flight end at ``sim.time`` with ``absorbed=False``.
+    If the engine does not provide ``break_paths`` the paths are rebuilt from ``sim.history`` for
+    the pouring problem: a front event that emits starts an uphill break, a wall event that emits
+    starts a downhill one; breaks of each family reach their boundary first in, first out. The
+    result is sorted by (t0, x0, family).
+
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
+    >>> _ = sim.run_until(10)
+    >>> [(p.family, p.t0, p.x0, p.t1, p.x1, p.absorbed) for p in break_paths(sim)]
+    [('uphill', Fraction(26, 3), Fraction(-13, 5), Fraction(10, 1), Fraction(-19, 15), False)]
+    """
+    _need_history(sim, "break paths")
+    engine = getattr(sim, "break_paths", None)
+    if engine is not None:
+        paths = list(engine())
+    else:
+        paths = _break_paths_from_history(sim)
+    return sorted(paths, key=lambda p: (p.t0, p.x0, p.family))
+
+
+def _break_paths_from_history(sim):
+    m = sim.model
+    up, down, paths = deque(), deque(), []
+    for ev in sim.history:
+        if ev.kind is EventKind.UPHILL_AT_WALL:
+            if up:
+                t0, x0 = up.popleft()
+                paths.append(_BreakPath("uphill", t0, x0, ev.time, ev.x, True))
+            if ev.emitted is not None:
+                down.append((ev.time, ev.x))
+        else:
+            if ev.kind is EventKind.DOWNHILL_AT_FRONT and down:
+                t0, x0 = down.popleft()
+                paths.append(_BreakPath("downhill", t0, x0, ev.time, ev.x, True))
+            if ev.emitted is not None:
+                up.append((ev.time, ev.x))
+    t = sim.time
+    paths += [_BreakPath("uphill", t0, x0, t, x0 + m.v_u * (t - t0), False) for t0, x0 in up]
+    paths += [_BreakPath("downhill", t0, x0, t, x0 - m.v * (t - t0), False) for t0, x0 in down]
+    return paths
+
+
+def boundary_paths(sim) -> list:
+    """The paths of the zones' boundaries so far: ``sim.boundary_paths()``, records with ``kind``
+    ('front', 'tail' or 'wall') and ``points``, the exact ``(t, x)`` vertices of a polyline.
+
+    Needs ``history=True``. If the engine does not provide ``boundary_paths`` they are rebuilt
+    from ``sim.history`` for the pouring problem: the front from (0, 0) through every front event
+    to now, and the wall at x = 0. The result is sorted by (kind, first vertex).
+
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
+    >>> _ = sim.run_until(10)
+    >>> [(p.kind, [tuple(map(str, q)) for q in p.points]) for p in boundary_paths(sim)]
+    [('front', [('0', '0'), ('26/3', '-13/5'), ('10', '-319/115')]), ('wall', [('0', '0'), ('10', '0')])]
+    """
+    _need_history(sim, "boundary paths")
+    engine = getattr(sim, "boundary_paths", None)
+    paths = list(engine()) if engine is not None else _boundary_paths_from_history(sim)
+    return sorted(paths, key=lambda b: (b.kind, b.points[0]))
+
+
+def _boundary_paths_from_history(sim):
+    zero = sim.model.zero
+    front = [(zero, zero)]
+    for ev in sim.history:
+        if ev.kind is not EventKind.UPHILL_AT_WALL and (ev.time, ev.x) != front[-1]:
+            front.append((ev.time, ev.x))
+    if sim.time != front[-1][0]:
+        front.append((sim.time, sim.front))
+    wall = ((zero, zero), (sim.time, zero)) if sim.time != zero else ((zero, zero),)
+    return [_BoundaryPath("front", tuple(front)), _BoundaryPath("wall", wall)]
+
+
+@dataclass(frozen=True, slots=True)
+class ZonePatch:
+    """One rolling zone between two consecutive event times: the trapezoid with corners
+    ``(low0, t0), (high0, t0), (high1, t1), (low1, t1)`` (exact)."""
+
+    t0: Any
+    t1: Any
+    low0: Any
+    high0: Any
+    low1: Any
+    high1: Any
+
+
+@dataclass(frozen=True)
+class SpaceTime:
+    """Everything a space-time diagram draws, exact: recorded by ``record_spacetime``.
+
+    ``zones``: the ``ZonePatch`` trapezoids of the rolling zones from ``t_start`` to ``t_end``;
+    ``breaks``: ``break_paths``; ``boundaries``: ``boundary_paths``; ``events``: the events
+    processed while recording.
+    """
+
+    model: ThickFlow
+    t_start: Any
+    t_end: Any
+    zones: tuple
+    breaks: tuple
+    boundaries: tuple
+    events: tuple
+
+
+def record_spacetime(sim, until=None, *, events=None) -> SpaceTime:
+    """Advance ``sim`` (built with ``history=True``) and record its space-time diagram, exactly.
+
+    Give ``until`` (a time) or ``events`` (a number of events, stopping at the last one's time;
+    events at the same time are processed together, so a tie can add a few).
+    Between consecutive events every boundary moves straight, so the rolling zones
+    ``sim.zones()`` sampled at 1/3 and 2/3 of each interval give each zone's trapezoid exactly
+    (extrapolated linearly to both ends). This is generic over whatever zones the engine reports.
+    Zones are recorded from ``sim.time`` at the call on; the breaks and boundaries cover the whole
+    history. Runtime complexity: O(E n) for E events and n live breaks.
+
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
+    >>> rec = record_spacetime(sim, Fraction(10))
+    >>> [(str(z.t0), str(z.t1), str(z.low0), str(z.low1)) for z in rec.zones]
+    [('0', '26/3', '0', '-13/5'), ('26/3', '10', '-13/5', '-319/115')]
+    """
+    _need_history(sim, "space-time diagrams")
+    if (until is None) == (events is None):
+        raise ValueError("give exactly one of until (a time) or events (a number of events)")
+    if events is not None and (isinstance(events, bool) or not isinstance(events, int) or events < 0):
+        raise ValueError(f"events must be a whole number >= 0 (got {events!r})")
+    if until is not None:
+        until = sim.model.number(until, "until")
+        if until < sim.time:
+            raise ValueError(f"until ({until}) is before the current time ({sim.time}); "
+                             f"time only moves forward: pass until >= {sim.time}")
+    t_start = sim.time
+    patches, done = [], []
+    while True:
+        nxt = sim.next_event_time()
+        if events is not None:
+            if len(done) >= events or nxt is None:
+                break
+            t_b, take = nxt, True
+        else:
+            take = nxt is not None and nxt <= until
+            t_b = nxt if take else until
+        t_a = sim.time
+        if t_b > t_a:
+            d = t_b - t_a
+            sim.run_until(t_a + d / 3)
+            z1 = sim.zones()
+            sim.run_until(t_a + 2 * d / 3)
+            z2 = sim.zones()
+            for (l1, h1), (l2, h2) in zip(z1, z2):
+                patches.append(ZonePatch(t_a, t_b, 2 * l1 - l2, 2 * h1 - h2, 2 * l2 - l1, 2 * h2 - h1))
+        if not take:
+            sim.run_until(until)
+            break
+        done += sim.run_until(t_b)       # every event at t_b (ties are processed together)
+    return SpaceTime(sim.model, t_start, sim.time, tuple(patches), tuple(break_paths(sim)),
+                     tuple(boundary_paths(sim)), tuple(done))
+
+
+def stage_times(model, r0, period=1) -> list:
+    """The five times of the stages (a)-(e) of the paper's Fig. 1 for period m, from the engine.
+
+    With the engine's event times t_{2m-2}, t_{2m-1}, t_{2m}, t_{2m+1} (t_0 = 0): (a) the middle
+    of (t_{2m-2}, t_{2m-1}); (b) t_{2m-1}, a stall; (c) the middle of (t_{2m-1}, t_{2m});
+    (d) t_{2m}, the uphill break at the wall; (e) the middle of (t_{2m}, t_{2m+1}).
+
+    >>> from fractions import Fraction
+    >>> stage_times(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1)
+    [Fraction(13, 3), Fraction(26, 3), Fraction(299, 30), Fraction(169, 15), Fraction(299, 15)]
+    """
+    if isinstance(period, bool) or not isinstance(period, int) or period < 1:
+        raise ValueError(f"period must be a whole number >= 1 (got {period!r})")
+    probe = Simulation(model, r0=r0)
+    evs = probe.run_events(2 * period + 1)
+    if len(evs) < 2 * period + 1:
+        raise ValueError(f"the run has only {len(evs)} events; period {period} needs {2 * period + 1}")
+    t = [model.zero] + [ev.time for ev in evs]
+    t0, t1, t2, t3 = t[2 * period - 2], t[2 * period - 1], t[2 * period], t[2 * period + 1]
+    return [(t0 + t1) / 2, t1, (t1 + t2) / 2, t2, (t2 + t3) / 2]
+
+
+def _zone_slopes(sim):
+    """The distinct slopes of h on the pile [front, 0] now, from the wall down (exact)."""
+    h = sim.profiles()[1]
+    lo, hi = sim.front, sim.model.zero
+    if not lo < hi:
+        return []
+    xs, ys = polyline(h, lo, hi)
+    out = []
+    for i in range(len(xs) - 1, 0, -1):
+        dx = xs[i] - xs[i - 1]
+        if dx > 0:
+            s = (ys[i] - ys[i - 1]) / dx
+            if not out or not _same(out[-1], s, sim.exact):
+                out.append(s)
+    return out
+
+
+def _same(a, b, exact):
+    return a == b if exact else abs(a - b) <= 1e-9 * (1 + abs(a) + abs(b))
+
+
+def slope_runs(model, r0, periods=6) -> tuple:
+    """The slopes of h measured from the engine's profiles, as runs ``(slope, t_start, t_end)``.
+
+    Between consecutive events the slopes of h on the pile are constant; each interval's slopes
+    are read from ``sim.profiles()`` at its middle, and a slope present in consecutive intervals
+    is one run. Runs up to t_{2N} (N = ``periods``). Also returns the two-slope intervals
+    ``(t_start, t_end)`` where h has two slopes (t_{2m-1} < t < t_{2m} in the paper's problem).
+
+    >>> from fractions import Fraction
+    >>> runs, two = slope_runs(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1, periods=2)
+    >>> [(str(s), str(a), str(b)) for s, a, b in runs]      # eq. (12): m = 1 on (0, t_2), ...
+    [('5/13', '0', '169/15'), ('23/52', '26/3', '169/5'), ('6/13', '143/5', '169/5')]
+    >>> [(str(a), str(b)) for a, b in two]
+    [('26/3', '169/15'), ('143/5', '169/5')]
+    """
+    if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
+        raise ValueError(f"periods must be a whole number >= 1 (got {periods!r})")
+    sim = Simulation(model, r0=r0)
+    open_runs, runs, two = [], [], []
+    while sim.event_count < 2 * periods:
+        t_a, t_b = sim.time, sim.next_event_time()
+        if t_b is None:
+            break
+        if t_b > t_a:
+            sim.run_until((t_a + t_b) / 2)
+            slopes = _zone_slopes(sim)
+            if len(slopes) > 1:
+                two.append((t_a, t_b))
+            still = []
+            for run in open_runs:
+                if any(_same(run[0], s, sim.exact) for s in slopes):
+                    run[2] = t_b
+                    still.append(run)
+                else:
+                    runs.append(tuple(run))
+            for s in slopes:
+                if not any(_same(run[0], s, sim.exact) for run in still):
+                    still.append([s, t_a, t_b])
+            open_runs = still
+        sim.run_until(t_b)
+    runs += [tuple(run) for run in open_runs]
+    runs.sort(key=lambda run: (run[1], run[2]))
+    return runs, two
+
+
+# --- drawing --------------------------------------------------------------------------------------
+
+def _axes(ax, figsize):
+    Figure = require_matplotlib()
+    if ax is not None:
+        return ax.figure, ax
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.add_subplot()
+
+
+def _f(values):
+    return [float(v) for v in values]
+
+
+def spacetime(source, until=None, *, events=None, ax=None, shade=True, show_breaks=True,
+              show_boundaries=True, mark_events=False, transpose=False, title=None,
+              figsize=(6.4, 4.8)):
+    """A space-time diagram of any run: rolling zones shaded, static regions blank, the breaks
+    and the boundaries drawn as exact straight segments. Returns the Figure.
+
+    ``source`` is a ``SpaceTime`` (from ``record_spacetime``), a ``Simulation`` built with
+    ``history=True`` (recorded here with ``until`` or ``events``; it is advanced), or a callable
+    returning a fresh such Simulation. x is horizontal (the front on the left, the wall at x = 0
+    on the right) and t vertical; ``transpose=True`` swaps them.
+
+    Styles (and the ``gid`` of each line, for tests): uphill breaks SOLID (``'uphill'``), downhill
+    breaks DASHED (``'downhill'``), the front thick black (``'front'``), tails dash-dot
+    (``'tail'``), the wall grey (``'wall'``); the zones are one PolyCollection (``'zones'``);
+    with ``mark_events`` the events are dots (``'events'``). Breaks of zero length (emitted at
+    the last instant) are not drawn.
+    """
+    if isinstance(source, SpaceTime):
+        if until is not None or events is not None:
+            raise ValueError("a SpaceTime is already recorded: until and events apply to a Simulation")
+        rec = source
+    else:
+        sim = source() if callable(source) and not isinstance(source, Simulation) else source
+        if not isinstance(sim, Simulation):
+            raise TypeError(f"source must be a SpaceTime, a Simulation or a function returning one "
+                            f"(got {source!r})")
+        rec = record_spacetime(sim, until, events=events)
+    fig, ax = _axes(ax, figsize)
+    from matplotlib.collections import PolyCollection
+
+    def xy(xs, ts):
+        return (_f(ts), _f(xs)) if transpose else (_f(xs), _f(ts))
+
+    seen = set()
+
+    def label(kind):
+        if kind in seen:
+            return "_nolegend_"
+        seen.add(kind)
+        return _LABEL.get(kind, kind)
+
+    if shade and rec.zones:
+        polys = []
+        for z in rec.zones:
+            xs, ts = xy([z.low0, z.high0, z.high1, z.low1], [z.t0, z.t0, z.t1, z.t1])
+            polys.append(list(zip(xs, ts)))
+        ax.add_collection(PolyCollection(polys, facecolor="tab:orange", alpha=0.25, edgecolor="none",
+                                         gid="zones", label="rolling zone (r > 0)"))
+    if show_breaks:
+        for p in rec.breaks:
+            if p.t1 == p.t0:
+                continue
+            style = _STYLE.get(p.family, _STYLE["uphill"])
+            ax.plot(*xy([p.x0, p.x1], [p.t0, p.t1]), gid=p.family, label=label(p.family), **style)
+    if show_boundaries:
+        for b in rec.boundaries:
+            if len(b.points) < 2:
+                continue
+            ts, xs = zip(*b.points)
+            ax.plot(*xy(xs, ts), gid=b.kind, label=label(b.kind), zorder=3, **_STYLE.get(b.kind, _STYLE["front"]))
+    if mark_events and rec.events:
+        ax.plot(*xy([e.x for e in rec.events], [e.time for e in rec.events]), linestyle="none",
+                marker="o", markersize=3, color="black", gid="events", label="events")
+    xs_all = [z.low0 for z in rec.zones] + [z.low1 for z in rec.zones]
+    xs_all += [x for p in rec.breaks for x in (p.x0, p.x1)]
+    xs_all += [x for b in rec.boundaries for _, x in b.points]
+    x_lo = float(min(xs_all, default=-1))
+    x_hi = float(max(xs_all + [rec.model.zero]))
+    pad = 0.03 * (x_hi - x_lo or 1)
+    t_lo, t_hi = float(rec.t_start), float(rec.t_end)
+    t_hi = t_hi + 0.03 * (t_hi - t_lo) if t_hi > t_lo else t_lo + 1.0
+    x_lim, t_lim = (x_lo - pad, x_hi + pad), (t_lo, t_hi)
+    if transpose:
+        ax.set_xlim(*t_lim)
+        ax.set_ylim(*x_lim)
+        ax.set_xlabel("t")
+        ax.set_ylabel("x")
+    else:
+        ax.set_xlim(*x_lim)
+        ax.set_ylim(*t_lim)
+        ax.set_xlabel("x")
+        ax.set_ylabel("t")
+    if title:
+        ax.set_title(title)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figsize=(6.4, 5.2)):
+    """The paper's Fig. 2: the space-time diagram of the pouring problem, from the engine's events.
+
+    Runs to t_{2N+1} (N = ``periods``; the stall x_{N+1}) and draws the front's path, the uphill
+    breaks ``x = v_u (t - t_{2m})`` as SOLID lines and the downhill breaks ``x = -v (t - t_{2m})``
+    as DASHED lines, each a straight segment between its exact end points (emission and
+    absorption events), and marks the stall points x_m = -m lambda (``gid='stalls'``).
+
+    The paper's caption swaps the two families (it writes ``x = v (t - t_{2m})`` for the solid
+    lines and ``x = -v_u (t - t_{2m})`` for the dashed ones); its text, eq. (9) and the engine
+    agree on the assignment drawn here (see ``thickflow_events.analytic``, "Slips in the paper").
+
+    Like the paper, x is horizontal with the front on the left; ``transpose=True`` puts t
+    horizontal and x vertical (the front is then the "lower segmented line" of the caption).
+    ``shade=True`` also shades the rolling zone. Returns the Figure.
+    """
+    if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
+        raise ValueError(f"periods must be a whole number >= 1 (got {periods!r})")
+    sim = Simulation(model, r0=r0, history=True)
+    rec = record_spacetime(sim, events=2 * periods + 1)
+    fig = spacetime(rec, ax=ax, shade=shade, transpose=transpose, figsize=figsize,
+                    title=f"Fig. 2: v/v_u = {float(model.v / model.v_u):.3g}, r0 = {float(sim.r0())}")
+    ax = fig.axes[0] if ax is None else ax
+    stalls = [e for e in rec.events if e.kind in _STALL_KINDS]
+    xs, ts = _f(e.x for e in stalls), _f(e.time for e in stalls)
+    pts = (ts, xs) if transpose else (xs, ts)
+    ax.plot(*pts, linestyle="none", marker="o", markersize=5, color="black", gid="stalls",
+            label="stalls x_m = -m lambda", zorder=4)
+    for m, (px, py) in enumerate(zip(*pts), start=1):
+        ax.annotate(f"$x_{{{m}}}$", (px, py), textcoords="offset points", xytext=(-14, 4), fontsize=8)
+    guide = ax.axhline if transpose else ax.axvline
+    for x in xs:       # the stall positions are periodic: x_m = -m lambda
+        guide(x, color="0.6", linestyle=":", linewidth=0.8, gid="stall guide", zorder=0)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def _draw_profiles(ax, r, h, a, b, *, color_r="tab:blue", color_h="tab:brown", label=None):
+    hx, hy = polyline(h, a, b)
+    rx, ry = polyline(r, a, b)
+    ax.plot(_f(hx), _f(hy), color=color_h, linestyle="-", gid="h",
+            label="h (static)" if label is None else f"h, {label}")
+    ax.plot(_f(rx), _f(ry), color=color_r, linestyle="--", gid="r",
+            label="r (rolling)" if label is None else f"r, {label}")
+
+
+def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
+    """The paper's Fig. 1: the exact profiles r and h at the five stages (a)-(e) of one period.
+
+    For period m (the paper shows m = 1): (a) t_{2m-2} < t < t_{2m-1}, (b) t = t_{2m-1} (a
+    stall), (c) t_{2m-1} < t < t_{2m} (the break of r and h moves uphill), (d) t = t_{2m} (it
+    reaches the wall), (e) t_{2m} < t < t_{2m+1} (the break of r alone moves downhill). The times
+    are the engine's own event times (``stage_times``); the profiles are ``sim.profiles()`` then,
+    drawn through their exact vertices. One panel per stage, h solid (``gid='h'``) and r dashed
+    (``gid='r'``). Returns the Figure.
+    """
+    Figure = require_matplotlib()
+    times = stage_times(model, r0, period)
+    sim = Simulation(model, r0=r0)
+    profiles = []
+    for t in times:
+        sim.run_until(t)
+        profiles.append((sim.time, sim.front, *sim.profiles()))
+    x_lo = min(front for _, front, _, _ in profiles)
+    a = x_lo - (model.zero - x_lo) / 10
+    zero = model.zero
+    fig = Figure(figsize=figsize, layout="constrained")
+    axes = fig.subplots(5, 1, sharex=True, sharey=True)
+    m = period
+    names = [f"(a) $t_{{{2 * m - 2}}} < t < t_{{{2 * m - 1}}}$", f"(b) $t = t_{{{2 * m - 1}}}$",
+             f"(c) $t_{{{2 * m - 1}}} < t < t_{{{2 * m}}}$", f"(d) $t = t_{{{2 * m}}}$",
+             f"(e) $t_{{{2 * m}}} < t < t_{{{2 * m + 1}}}$"]
+    for ax, name, (t, front, r, h) in zip(axes, names, profiles):
+        _draw_profiles(ax, r, h, a, zero)
+        ax.set_title(f"{name}: t = {float(t):.4g}, front at x = {float(front):.4g}", fontsize="small", loc="left")
+        ax.set_ylabel("r, h")
+    axes[0].legend(loc="upper left", fontsize="small")
+    axes[-1].set_xlabel("x")
+    fig.suptitle("Fig. 1: the profiles over one period (engine, exact)")
+    return fig
+
+
+def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2)):
+    """The paper's Fig. 3: theta / theta_f against time, the slope of h measured from the engine.
+
+    Each horizontal line (``gid='slope'``) is one slope of h on the pile, for as long as it lasts
+    (``slope_runs``: t_{2m-3} < t < t_{2m} for eq. (12)'s theta_m); the intervals where h has two
+    slopes (t_{2m-1} < t < t_{2m}) are shaded (``gid='two slopes'``). Up to t_{2N}, N =
+    ``periods``. ``asymptote=True`` overlays the paper's long-time law eq. (13), labelled as
+    such. Returns the Figure.
+    """
+    fig, ax = _axes(ax, figsize)
+    runs, two = slope_runs(model, r0, periods)
+    theta = model.theta_f
+    for i, (a, b) in enumerate(two):
+        ax.axvspan(float(a), float(b), color="0.85", gid="two slopes",
+                   label="h has two slopes" if i == 0 else "_nolegend_")
+    for i, (s, a, b) in enumerate(runs):
+        y = float(s / theta)
+        ax.plot([float(a), float(b)], [y, y], color="black", linewidth=1.5, gid="slope",
+                label="theta / theta_f (engine)" if i == 0 else "_nolegend_")
+    t_end = float(max((b for _, _, b in runs), default=1))
+    if asymptote:
+        import numpy as np
+
+        from .analytic import PouringSolution
+        sol = PouringSolution.from_model(model, r0)
+        ts = np.linspace(t_end / 50, t_end, 200)
+        ax.plot(ts, [1 - sol.slope_deficit_asymptotic(float(t)) / float(theta) for t in ts],
+                color="tab:green", linestyle=":", gid="eq13", label="eq. (13), long times (paper)")
+    ax.set_xlim(0, t_end)
+    ax.set_xlabel("t")
+    ax.set_ylabel("theta / theta_f")
+    ax.set_title("Fig. 3: the slope relaxes to theta_f from below")
+    ax.legend(loc="lower right", fontsize="small")
+    return fig
+
+
+def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
+    """Draw r and h of ``sim`` at the chosen times (advancing it through them in order).
+
+    ``times`` are >= ``sim.time`` (exact in an exact run). Two panels, h on top and r below, one
+    line per time coloured along viridis (``gid='h'`` and ``gid='r'``), through the exact vertices
+    of ``sim.profiles()``, on x from a little left of the lowest breakpoint to the wall. ``axes``
+    may be a pair of Axes to draw into. Returns the Figure.
+    """
+    Figure = require_matplotlib()
+    from matplotlib import colormaps
+    model = sim.model
+    ts = sorted(model.number(t, f"times[{i}]") for i, t in enumerate(times))
+    if not ts:
+        raise ValueError("times is empty; give at least one time")
+    snaps = []
+    for t in ts:
+        sim.run_until(t)
+        snaps.append((sim.time, *sim.profiles()))
+    zero = model.zero
+    lows = [f.breakpoints[0] for _, r, h in snaps for f in (r, h) if f.breakpoints]
+    x_lo = min(lows + [zero])
+    a = x_lo - ((zero - x_lo) / 10 if x_lo < zero else 1)
+    if axes is None:
+        fig = Figure(figsize=figsize, layout="constrained")
+        ax_h, ax_r = fig.subplots(2, 1, sharex=True)
+    else:
+        ax_h, ax_r = axes
+        fig = ax_h.figure
+    cmap = colormaps["viridis"]
+    for i, (t, r, h) in enumerate(snaps):
+        c = cmap(i / max(len(snaps) - 1, 1))
+        hx, hy = polyline(h, a, zero)
+        rx, ry = polyline(r, a, zero)
+        ax_h.plot(_f(hx), _f(hy), color=c, gid="h", label=f"t = {float(t):.4g}")
+        ax_r.plot(_f(rx), _f(ry), color=c, gid="r", label=f"t = {float(t):.4g}")
+    ax_h.set_ylabel("h (static)")
+    ax_r.set_ylabel("r (rolling)")
+    ax_r.set_xlabel("x")
+    ax_h.legend(loc="upper left", fontsize="small")
+    return fig
+
+
+def layers_figure(model, r0, periods=6, *, times=None, ax=None, cmap="viridis", figsize=(8.0, 4.0)):
+    """The pile's internal layers: the isochrones h(., t_k) inside the final pile, by deposition time.
+
+    By default the times are the engine's stall times t_1, t_3, ..., t_{2N+1} (N = ``periods``):
+    each isochrone then ends on the floor at a stall position -m lambda, so the layers have width
+    lambda. The grains between two isochrones (``stratigraphy``) are filled with the colour of
+    their deposition time (``gid='layer'``, a colour bar gives the scale), the isochrones are
+    drawn as thin lines (``gid='isochrone'``) and the final pile's surface thick
+    (``gid='surface'``). ``times`` replaces the default times. Returns the Figure.
+    """
+    fig, ax = _axes(ax, figsize)
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    if times is None:
+        if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
+            raise ValueError(f"periods must be a whole number >= 1 (got {periods!r})")
+        probe = Simulation(model, r0=r0)
+        times = [ev.time for ev in probe.run_events(2 * periods + 1) if ev.kind in _STALL_KINDS]
+    sim = Simulation(model, r0=r0)
+    ts = sorted(model.number(t, f"times[{i}]") for i, t in enumerate(times))
+    if not ts:
+        raise ValueError("times is empty; give at least one time")
+    floor = sim.profiles()[1]              # the initial pile (the empty floor), at t = 0
+    iso = stratigraphy(sim, ts)
+    zero = model.zero
+    lows = [h.breakpoints[0] for h in iso if h.breakpoints]
+    x_lo = min(lows + [zero])
+    a = x_lo - ((zero - x_lo) / 20 if x_lo < zero else 1)
+    colours = colormaps[cmap] if isinstance(cmap, str) else cmap
+    norm = Normalize(vmin=0.0, vmax=float(ts[-1]) or 1.0)
+    lower_x, lower_y = polyline(floor, a, zero)
+    for t, h in zip(ts, iso):
+        ux, uy = polyline(h, a, zero)
+        px = _f(ux) + _f(reversed(lower_x))
+        py = _f(uy) + _f(reversed(lower_y))
+        ax.fill(px, py, facecolor=colours(norm(float(t))), edgecolor="none", gid="layer")
+        ax.plot(_f(ux), _f(uy), color="white", linewidth=0.6, gid="isochrone")
+        lower_x, lower_y = ux, uy
+    ax.plot(_f(lower_x), _f(lower_y), color="black", linewidth=1.5, gid="surface",
+            label=f"surface at t = {float(ts[-1]):.4g}")
+    toes = [h.breakpoints[0] for h in iso if h.breakpoints and h.breakpoints[0] < zero]
+    if len(toes) >= 2:    # the width of one layer on the floor: lambda in the paper's problem
+        y = float(iso[-1](zero)) / 12
+        ax.annotate("", xy=(float(toes[0]), y), xytext=(float(toes[1]), y),
+                    arrowprops={"arrowstyle": "<->", "color": "black"})
+        ax.text(float(toes[0] + toes[1]) / 2, y, f"width {float(toes[0] - toes[1]):.4g}", ha="center",
+                va="bottom", fontsize="small", gid="layer width")
+    fig.colorbar(ScalarMappable(norm=norm, cmap=colours), ax=ax, label="deposition time t")
+    ax.set_xlim(float(a), float(zero))
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel("x")
+    ax.set_ylabel("h")
+    ax.set_title("The pile's internal layers: isochrones h(x, t_k) (engine, exact)")
+    ax.legend(loc="upper left", fontsize="small")
+    return fig
+
+
+def save(fig, path) -> str:
+    """Save ``fig`` as PNG or SVG, chosen by the suffix of ``path`` (anything else: ValueError).
+
+    >>> save(None, "figure.pdf")
+    Traceback (most recent call last):
+    ...
+    ValueError: the output file must end in .png or .svg (got 'figure.pdf')
+    """
+    import os
+    suffix = os.path.splitext(str(path))[1].lower()
+    if suffix not in (".png", ".svg"):
+        raise ValueError(f"the output file must end in .png or .svg (got {str(path)!r})")
+    fig.savefig(path, format=suffix[1:], dpi=120 if suffix == ".png" else None)
+    return str(path)
