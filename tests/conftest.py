@@ -24,3 +24,9 @@ def positive_rationals(lo=Fraction(1, 10), hi=Fraction(10), denominator=20):
 def paper_parameters(draw):
     """(v, v_u, theta_f, r0) as positive rationals."""
     return tuple(draw(positive_rationals()) for _ in range(4))
+
+
+def pytest_addoption(parser):
+    """Seed and size of the seeded stress run: ``pytest --stress-seed 7 --stress-count 5000``."""
+    parser.addoption("--stress-seed", type=int, default=int(os.environ.get("THICKFLOW_STRESS_SEED", 20261215)))
+    parser.addoption("--stress-count", type=int, default=int(os.environ.get("THICKFLOW_STRESS_COUNT", 1000)))

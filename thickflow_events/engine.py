@@ -193,6 +193,8 @@ class Simulation:
             entry = self._queue.pop()
             if entry is None:
                 return None
+            if not self.exact:
+                entry = self._float_tie(entry)
             t, _, _, kind, owner, _ = entry
             self.time = t
             self._cache = None
@@ -207,6 +209,17 @@ class Simulation:
             if self._check_each:
                 self._check()
             return event
+
+    def _float_tie(self, entry):
+        """In float mode, events within rounding of each other are simultaneous: take them by rank."""
+        q = self._queue
+        nxt = q.peek()
+        while nxt is not None and nxt[0] <= entry[0] + self._slack(entry[0]) and nxt[1] < entry[1]:
+            q.pop()
+            q.push(*entry[:2], entry[3], entry[4]) if entry[4].version == entry[5] else None
+            entry = (max(nxt[0], entry[0]),) + nxt[1:]
+            nxt = q.peek()
+        return entry
 
     def events(self) -> Iterator[Event]:
         """Generator that advances to each next event and yields it, in time order."""
@@ -423,7 +436,7 @@ class Simulation:
         m = self.model
         down = z.down
         R_x = laws.wall_emitted_slope(m, z.up.slope(-1), self._inflow.slope(t))
-        if not jump and R_x == down.slope(-1):
+        if not jump and abs(R_x - down.slope(-1)) <= self._slack(R_x):
             return None
         h = self._h(z, m.zero, t, -1)
         value = laws.wall_invariant(m, self._inflow.right(t), h, t)
@@ -491,6 +504,8 @@ class Simulation:
         m = self.model
         f = z.lower
         zi = self._index(z)
+        if not self.exact:
+            self._snap_to_break(z, t)
         x, h, h_x, R_x, r_front = self._edge(z, 0, t)
         if zi > 0:
             self._clip_trail(self._zones[zi - 1].upper, min(f.x0, x))
@@ -518,7 +533,7 @@ class Simulation:
             f.trail = None
             sigma = laws.front_emitted_slope(m, s, g_slope)
             up = z.up
-            if up.emit_lower(up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
+            if abs(sigma - up.slope(0)) > self._slack(sigma) and up.emit_lower(up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
                 emitted = sigma
                 if len(up.breaks) == 1:
                     self._schedule_upper(z, t)
@@ -540,6 +555,21 @@ class Simulation:
     def _on_front_at_static_break(self, t, owner):
         z = owner.zone if isinstance(owner, Boundary) else owner
         return self._record(t, z.lower.x(t), EventKind.FRONT_AT_STATIC_BREAK, self._front_set(z, t))
+
+    def _snap_to_break(self, z, t):
+        """Float mode: put a front that is within rounding of a static break exactly on it."""
+        f = z.lower
+        x = f.x(t)
+        xs = self._static.xs
+        i = bisect_right(xs, x)
+        cands = xs[max(i - 1, 0):i + 1]
+        zi = self._index(z)
+        if zi > 0 and self._zones[zi - 1].upper.kind == "tail":
+            cands = cands + [self._zones[zi - 1].upper.trail[0]]
+        for xb in cands:
+            if abs(xb - x) <= self._slack(x):
+                f.x0, f.t0 = xb, t
+                return
 
     def _on_front_A_to_B(self, t, owner):
         z = owner.zone if isinstance(owner, Boundary) else owner
@@ -711,6 +741,9 @@ class Simulation:
         when = t + (xb - x) / ds
         return when if when >= t - self._slack(t) else None
 
+    def _earlier(self, a, b):
+        return _earlier(a, b, self._slack(b[0]))
+
     def _schedule_lower(self, z, t):
         """(Re)schedule the front's next event from its current state."""
         m = self.model
@@ -729,15 +762,16 @@ class Simulation:
             if z.down.breaks:
                 when = self._meet(x, f.speed, z.down.breaks[0], z.down, t)
                 if when is not None:
-                    best = _earlier(best, (when, EventKind.DOWNHILL_AT_FRONT))
+                    best = self._earlier(best, (when, EventKind.DOWNHILL_AT_FRONT))
             if f.regime == "R" and z.up.breaks and f.speed > z.up.speed:
                 when = self._meet(x, f.speed, z.up.breaks[0], z.up, t)
                 if when is not None:
-                    best = _earlier(best, (when, EventKind.UPHILL_AT_FRONT))
-        if f.regime != "R" and self._static_ahead(self._index(z), x)[1] != f.ahead:
+                    best = self._earlier(best, (when, EventKind.UPHILL_AT_FRONT))
+        ahead = self._static_ahead(self._index(z), x)[1]
+        if f.regime != "R" and f.ahead is not None and abs(ahead - f.ahead) > self._slack(ahead):
             best = (t, EventKind.FRONT_AT_STATIC_BREAK)     # it sits on a break it has not yet read
         elif f.regime != "R" and nxt is not None and f.speed < 0:
-            best = _earlier(best, (t + (nxt - x) / f.speed, EventKind.FRONT_AT_STATIC_BREAK))
+            best = self._earlier(best, (t + (nxt - x) / f.speed, EventKind.FRONT_AT_STATIC_BREAK))
         if best is not None:
             self._push(best[0], t, best[1], f)
 
@@ -756,12 +790,12 @@ class Simulation:
             if b.regime == "B" and z.down.breaks:
                 when = self._meet(x, b.speed, z.down.breaks[-1], z.down, t)
                 if when is not None:
-                    best = _earlier(best, (when, EventKind.DOWNHILL_AT_TAIL))
+                    best = self._earlier(best, (when, EventKind.DOWNHILL_AT_TAIL))
             if b.regime == "A":
                 _, _, h_x, _, r_minus = self._edge(z, -1, t)
                 rate = laws.tail_regime_A_rate(self.model, h_x)
                 if rate < 0:
-                    best = _earlier(best, (t + r_minus / -rate, EventKind.TAIL_A_TO_B))
+                    best = self._earlier(best, (t + r_minus / -rate, EventKind.TAIL_A_TO_B))
         if best is not None:
             self._push(best[0], t, best[1], b)
 
@@ -1006,8 +1040,9 @@ class Simulation:
             assert e[0] >= t - tol(t), f"live event {e[3]} at {e[0]} in the past (now {t})"
 
 
-def _earlier(a, b):
-    return b if a is None or b[0] < a[0] else a
+def _earlier(a, b, slack=0):
+    """The earlier of two (time, kind) candidates; at equal times (within slack) the first one."""
+    return b if a is None or b[0] < a[0] - slack else a
 
 
 def _dedupe(points):

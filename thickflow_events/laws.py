@@ -148,6 +148,8 @@ def front_regime_B_speed(model, R_x, g_slope):
         raise UnsupportedRegimeError(
             law=law, detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {k * theta_f}")
     s = v * (k * theta_f - R_x) / (R_x - k * g_slope)
+    if -v - _slack(model, v) <= s < -v:
+        s = -v                                    # rounding, over a critical slope
     if not -v <= s < 0:
         raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} outside [-v, 0)")
     return s

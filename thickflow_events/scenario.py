@@ -52,9 +52,10 @@ def pile_points(model, pile):
     if pts[-1][0] != 0:
         raise ValueError(f"the last pile point must be at the wall x = 0 (got x = {pts[-1][0]}); "
                          f"add a point (0, h)")
+    tol = 0 if model.exact else 1e-9 * model.theta_f     # float input: rounding is not a slope
     for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
         slope = (hb - ha) / (xb - xa)
-        if slope > model.theta_f:
+        if slope > model.theta_f + tol:
             raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
                              f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope")
     return [(x, h, h) for x, h in pts]

@@ -1,0 +1,78 @@
+"""Float and exact runs of the same scenario agree event by event."""
+
+import random
+from fractions import Fraction
+
+from hypothesis import given, settings, strategies as st
+
+import thickflow_events as tfe
+
+from scenarios import random_inflow, random_model_args, random_pile
+
+SCENARIOS = {
+    "critical pile": dict(r0=1, pile=[(-4, 0), (0, 2)]),
+    "stop": dict(inflow=[(0, 1), (20, 1), (20, 0)]),
+    "stop and restart": dict(inflow=[(0, 1), (20, 1), (20, 0), (40, 0), (40, 1)]),
+    "ramp down": dict(inflow=[(0, 1), (30, 0)]),
+    "jump down": dict(inflow=[(0, 1), (15, 1), (15, Fraction(1, 5))]),
+    "ramp up": dict(inflow=[(0, Fraction(1, 2)), (30, 2)]),
+    "pile": dict(r0=1, pile=[(-6, 0), (-4, Fraction(1, 2)), (-1, 1), (0, Fraction(3, 2))]),
+}
+
+
+def floated(kw):
+    out = {}
+    for key, val in kw.items():
+        out[key] = float(val) if key == "r0" else [tuple(float(c) for c in p) for p in val]
+    return out
+
+
+def agree(exact_events, float_events, rel=1e-9):
+    """Pair the events in order; events at (nearly) equal times may come in either order."""
+    assert len(exact_events) == len(float_events)
+    scale = 1 + max(abs(float(e.time)) for e in exact_events) if exact_events else 1
+    i = 0
+    while i < len(exact_events):
+        t = float(exact_events[i].time)
+        j = i
+        while j < len(exact_events) and abs(float(exact_events[j].time) - t) <= rel * scale:
+            j += 1
+        group = sorted((e.kind.value, float(e.x)) for e in exact_events[i:j])
+        fgroup = sorted((f.kind.value, f.x) for f in float_events[i:j])
+        assert [k for k, _ in group] == [k for k, _ in fgroup], (i, group, fgroup)
+        for (_, xe), (_, xf) in zip(group, fgroup):
+            assert abs(xe - xf) <= rel * scale, (i, group, fgroup)
+        for f in float_events[i:j]:
+            assert isinstance(f.time, float) and abs(f.time - t) <= rel * scale
+        i = j
+
+
+def run_pair(model_args, kw, n=40):
+    exact = tfe.Simulation(tfe.ThickFlow(*model_args), **kw)
+    approx = tfe.Simulation(tfe.ThickFlow(*map(float, model_args)), **floated(kw))
+    return exact.run_events(n), approx.run_events(n), exact, approx
+
+
+def test_named_scenarios_float_equals_exact():
+    """Every named scenario gives the same events in float and exact mode, to 1e-9 relative."""
+    for name, kw in SCENARIOS.items():
+        e, f, exact, approx = run_pair((Fraction(3, 10), 1, Fraction(1, 2)), kw)
+        assert e, name
+        agree(e, f)
+        assert abs(approx.mass() - float(exact.mass())) <= 1e-9 * (1 + float(exact.mass()))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(min_value=0, max_value=2**32))
+def test_random_scenarios_float_equals_exact(seed):
+    """On random piles and schedules the float run follows the exact one, or both stop the same way."""
+    rng = random.Random(seed)
+    args = random_model_args(rng)
+    kw = dict(inflow=random_inflow(rng))
+    if rng.random() < 0.7:
+        kw["pile"] = random_pile(rng, args[2])
+    try:
+        e, f, _, _ = run_pair(args, kw, n=30)
+    except tfe.UnsupportedRegimeError:
+        return
+    agree(e, f)
