@@ -15,6 +15,7 @@ from .engine import Event, EventKind, Simulation
 from .errors import UnsupportedRegimeError
 from .model import ThickFlow
 from .piecewise import PiecewiseLinear
+from .sweep import sweep
 
 __all__ = [
     "ThickFlow",
@@ -23,6 +24,7 @@ __all__ = [
     "EventKind",
     "PiecewiseLinear",
     "UnsupportedRegimeError",
+    "sweep",
 ]
 
 __version__ = "0.1.0"

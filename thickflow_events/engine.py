@@ -312,6 +312,15 @@ class Simulation:
             down += [z.down.x_of(q, t) for q in reversed(z.down.breaks)]
         return {"uphill": up, "downhill": down}
 
+    def stratigraphy(self, times) -> list:
+        """Advance through ``times`` and return the isochrones h(., t_k) as exact PiecewiseLinear curves.
+
+        The pile's internal layers: the ground deposited by t_k lies below the k-th curve. See
+        ``thickflow_events.stratigraphy``.
+        """
+        from .stratigraphy import stratigraphy
+        return stratigraphy(self, times)
+
     def break_paths(self) -> list:
         """Every break's straight path so far, as ``BreakPath`` records (needs ``history=True``)."""
         self._need_history("break_paths")
