@@ -11,7 +11,8 @@ The physics lives in ``thickflow_events.laws``; the paper's closed forms, used o
 by the tests, in ``thickflow_events.analytic``.
 """
 
-from .engine import Event, EventKind, Simulation
+from .engine import Simulation
+from .events import Event, EventKind
 from .errors import UnsupportedRegimeError
 from .model import ThickFlow
 from .piecewise import PiecewiseLinear

@@ -182,7 +182,8 @@ def _cmd_figure(args, parser) -> int:
 
 
 def _cmd_sweep(args, parser) -> int:
-    from . import sweep as sweeping
+    import importlib
+    sweeping = importlib.import_module(".sweep", __package__)   # the module, not tfe.sweep
     grid = {"v": args.v, "v_u": args.vu, "theta_f": args.theta, "r0": args.r0, "stall": args.stall}
     exact = args.exact
     if exact is None and any(isinstance(x, float) for vals in grid.values() for x in vals):

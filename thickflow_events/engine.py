@@ -34,15 +34,14 @@ crossing needs no event of its own.
 
 from __future__ import annotations
 
-import enum
 from bisect import bisect_right
-from dataclasses import dataclass
-from typing import Any, Iterator
+from typing import Iterator
 
 import numpy as np
 
-from . import laws
+from . import fastpath, laws
 from .errors import UnsupportedRegimeError
+from .events import Event, EventKind
 from .model import ThickFlow
 from .numbers import EXACT
 from .piecewise import PiecewiseLinear
@@ -52,53 +51,6 @@ from .static import StaticProfile
 from .zone import Boundary, BoundaryPath, Family, Zone
 
 __all__ = ["Simulation", "Event", "EventKind"]
-
-
-class EventKind(str, enum.Enum):
-    """The kinds of event; their definition order is the tie rank at equal times."""
-
-    ZONE_FROZEN = "zone_frozen"
-    POURING_STOPPED = "pouring_stopped"
-    POURING_STARTED = "pouring_started"
-    INFLOW_CHANGE = "inflow_change"
-    UPHILL_AT_WALL = "uphill_at_wall"
-    UPHILL_AT_TAIL = "uphill_at_tail"
-    DOWNHILL_AT_TAIL = "downhill_at_tail"
-    TAIL_A_TO_B = "tail_A_to_B"
-    DETACHMENT = "detachment"
-    DOWNHILL_AT_FRONT = "downhill_at_front"
-    UPHILL_AT_FRONT = "uphill_at_front"
-    FRONT_AT_STATIC_BREAK = "front_at_static_break"
-    FRONT_A_TO_B = "front_A_to_B"
-
-    @property
-    def rank(self) -> int:
-        """Position in the fixed tie order (lower is processed first at equal times)."""
-        return _RANK[self]
-
-    def __str__(self) -> str:
-        return self.value
-
-
-_RANK = {kind: i for i, kind in enumerate(EventKind)}
-
-
-@dataclass(frozen=True, slots=True)
-class Event:
-    """One processed event.
-
-    ``index`` counts events from 1; ``time`` and ``x`` say when and where; ``kind`` is an
-    ``EventKind``; ``emitted`` is the slope a boundary emits from then on because of the event (an
-    uphill h_x for a front, a downhill R_x for the wall), or None; ``front_speed`` is the speed of
-    the lowest front afterwards (None when nothing rolls).
-    """
-
-    index: int
-    time: Any
-    x: Any
-    kind: EventKind
-    emitted: Any = None
-    front_speed: Any = None
 
 
 class _Owner:
@@ -122,7 +74,9 @@ class Simulation:
 
     ``check=True`` runs ``_check()`` (the invariants of MODEL.md section 5) after every event;
     ``history=True`` keeps every processed event in ``sim.history`` and the paths of every break
-    and boundary (``break_paths()``, ``boundary_paths()``).
+    and boundary (``break_paths()``, ``boundary_paths()``). ``fast=False`` turns off the fast path
+    for the paper's configuration (``fastpath.py``), which gives exactly the same events; it is
+    off anyway with ``check`` or ``history``.
 
     >>> from fractions import Fraction
     >>> sim = Simulation(ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2)), r0=1)
@@ -132,7 +86,7 @@ class Simulation:
     """
 
     def __init__(self, model: ThickFlow, *, r0=None, inflow=None, pile=None,
-                 check: bool = False, history: bool = False):
+                 check: bool = False, history: bool = False, fast: bool = True):
         if not isinstance(model, ThickFlow):
             raise TypeError(f"model must be a ThickFlow (got {model!r}); "
                             f"build one with ThickFlow(v=..., v_u=..., theta_f=...)")
@@ -155,6 +109,8 @@ class Simulation:
         self._wall_zone: Zone | None = None
         self._inflow_owner = _Owner()
         self._queue = EventQueue()
+        self._fast_allowed = bool(fast) and not self._track and not self._check_each
+        self._in_fast = False
         self._cache = None
         self._mass0 = self._mass_now()
         self._cache = None
@@ -189,6 +145,17 @@ class Simulation:
         Runtime complexity: O(log n) for the queue plus O(n_u n_d) for the detachment prediction of
         the zone concerned (n_u, n_d its breaks in flight of each family).
         """
+        if self._in_fast or (self._fast_allowed and fastpath.ready(self)):
+            self._in_fast = True
+            self._queue = EventQueue()               # the fast path keeps no queue
+            out = fastpath.step(self)
+            if out is not None:
+                t, x, kind, emitted = out
+                self.time = t
+                self._cache = None
+                self._count += 1
+                return Event(self._count, t, x, kind, emitted, self._zones[0].lower.speed)
+            self._leave_fast()
         while True:
             entry = self._queue.pop()
             if entry is None:
@@ -231,8 +198,17 @@ class Simulation:
 
     def next_event_time(self):
         """Time of the next scheduled event (None if none)."""
+        if self._in_fast:
+            return fastpath.next_event(self)[0]
         entry = self._queue.peek()
         return None if entry is None else entry[0]
+
+    def _leave_fast(self):
+        """Back to the general path: rebuild the queue from the state."""
+        self._in_fast = False
+        for z in self._zones:
+            self._reschedule(z, lower=True, upper=True)
+        self._schedule_inflow(self.time)
 
     def run_until(self, t) -> list:
         """Process every event with time <= t, then set ``sim.time = t``.
@@ -247,8 +223,8 @@ class Simulation:
                 f"pass t >= {self.time}")
         done = []
         while True:
-            nxt = self._queue.peek()
-            if nxt is None or nxt[0] > t:
+            nxt = self.next_event_time()
+            if nxt is None or nxt > t:
                 break
             ev = self.step()
             if ev is not None:
@@ -445,7 +421,7 @@ class Simulation:
         m = self.model
         down = z.down
         R_x = laws.wall_emitted_slope(m, z.up.slope(-1), self._inflow.slope(t))
-        if not jump and abs(R_x - down.slope(-1)) <= self._slack(R_x):
+        if not jump and abs(R_x - down.slope(-1)) <= self._slope_slack(R_x):
             return None
         h = self._h(z, m.zero, t, -1)
         value = laws.wall_invariant(m, self._inflow.right(t), h, t)
@@ -542,7 +518,7 @@ class Simulation:
             f.trail = None
             sigma = laws.front_emitted_slope(m, s, g_slope)
             up = z.up
-            if abs(sigma - up.slope(0)) > self._slack(sigma) and up.emit_lower(up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
+            if abs(sigma - up.slope(0)) > self._slope_slack(sigma) and up.emit_lower(up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
                 emitted = sigma
                 if len(up.breaks) == 1:
                     self._schedule_upper(z, t)
@@ -720,6 +696,11 @@ class Simulation:
 
     def _slack(self, scale):
         return 0 if self.exact else 1e-9 * (1 + abs(scale))
+
+    def _slope_slack(self, slope):
+        """Float mode: two emitted slopes this close are one (a few ulps; consecutive layers of a
+        long run differ by ~0.1 theta_f / m^2, far more up to m ~ 10^6)."""
+        return 0 if self.exact else 1e-14 * (1 + abs(slope))
 
     def _slack_r(self, h, t):
         """Rounding allowance for r = u - c t - k h, whose float error grows with h and c t."""

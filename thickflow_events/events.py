@@ -1,0 +1,66 @@
+"""What the engine reports: ``Event`` records and their kinds, ``EventKind``.
+
+The definition order of ``EventKind`` is the tie rank: at equal times, events are processed in
+this order, then in the order they were scheduled (see ``engine.py`` for what each kind means).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["Event", "EventKind"]
+
+
+class EventKind(str, enum.Enum):
+    """The kinds of event; their definition order is the tie rank at equal times.
+
+    >>> EventKind.UPHILL_AT_WALL.rank < EventKind.DOWNHILL_AT_FRONT.rank < EventKind.FRONT_A_TO_B.rank
+    True
+    >>> str(EventKind("front_A_to_B"))
+    'front_A_to_B'
+    """
+
+    ZONE_FROZEN = "zone_frozen"
+    POURING_STOPPED = "pouring_stopped"
+    POURING_STARTED = "pouring_started"
+    INFLOW_CHANGE = "inflow_change"
+    UPHILL_AT_WALL = "uphill_at_wall"
+    UPHILL_AT_TAIL = "uphill_at_tail"
+    DOWNHILL_AT_TAIL = "downhill_at_tail"
+    TAIL_A_TO_B = "tail_A_to_B"
+    DETACHMENT = "detachment"
+    DOWNHILL_AT_FRONT = "downhill_at_front"
+    UPHILL_AT_FRONT = "uphill_at_front"
+    FRONT_AT_STATIC_BREAK = "front_at_static_break"
+    FRONT_A_TO_B = "front_A_to_B"
+
+    @property
+    def rank(self) -> int:
+        """Position in the fixed tie order (lower is processed first at equal times)."""
+        return _RANK[self]
+
+    def __str__(self) -> str:
+        return self.value
+
+
+_RANK = {kind: i for i, kind in enumerate(EventKind)}
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """One processed event.
+
+    ``index`` counts events from 1; ``time`` and ``x`` say when and where; ``kind`` is an
+    ``EventKind``; ``emitted`` is the slope a boundary emits from then on because of the event (an
+    uphill h_x for a front, a downhill R_x for the wall), or None; ``front_speed`` is the speed of
+    the lowest front afterwards (None when nothing rolls).
+    """
+
+    index: int
+    time: Any
+    x: Any
+    kind: EventKind
+    emitted: Any = None
+    front_speed: Any = None

@@ -1,0 +1,107 @@
+"""The fast path: the paper's configuration, one break in flight, without the queue.
+
+When a simulation has a single zone attached to the wall, its front advancing in regime B over
+ground with no break ahead, a constant inflow from now on, and at most one break in flight, the
+events can only alternate: the uphill break reaches the wall, which emits a downhill break; that
+break reaches the front, which emits an uphill break. The fast path computes those two events
+directly, with the same laws (``laws.py``) and the same bookkeeping as the general path, but
+without the event queue, without the detachment scan (no interior zero is possible: the only break
+carries r linearly down to 0 exactly at the front) and without rescanning the ground ahead.
+
+In exact arithmetic it gives exactly the same events and the same state as the general path
+(``tests/test_fastpath.py`` checks this); in float mode the two agree to rounding. Whenever its
+conditions fail, the simulation goes back to the general path, rebuilding its queue from the state.
+"""
+
+from __future__ import annotations
+
+from . import laws
+from .events import EventKind
+
+_UP, _DOWN = EventKind.UPHILL_AT_WALL, EventKind.DOWNHILL_AT_FRONT
+
+__all__ = ["ready", "next_event", "step"]
+
+
+def ready(sim) -> bool:
+    """True when the state is the paper's configuration and nothing else is scheduled.
+
+    >>> from fractions import Fraction
+    >>> from thickflow_events import Simulation, ThickFlow
+    >>> sim = Simulation(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> ready(sim)                   # regime A: not yet
+    False
+    >>> _ = sim.step(); sim._in_fast, ready(sim)
+    (False, True)
+    >>> _ = sim.step(); sim._in_fast
+    True
+
+    Runtime complexity: O(1) for the common failures, O(n) queue check on success.
+    """
+    zones = sim._zones
+    if len(zones) != 1:
+        return False
+    z = zones[0]
+    f = z.lower
+    if z.upper is not sim._wall or f.regime != "B" or len(z.up.breaks) + len(z.down.breaks) != 1:
+        return False
+    t = sim.time
+    times = sim._inflow.breakpoints
+    if times and times[-1] > t:
+        return False
+    _, slope, nxt = sim._static_ahead(0, f.x(t))
+    if nxt is not None or slope != f.ahead:
+        return False
+    live = sim._queue.live()
+    return len(live) == 1 and live[0][3] is (_UP if z.up.breaks else _DOWN)
+
+
+def next_event(sim):
+    """(time, kind) of the next event in the fast configuration."""
+    z = sim._zones[0]
+    if z.up.breaks:
+        return (sim.model.zero - z.up.breaks[0]) / z.up.speed, _UP
+    f = z.lower
+    return (z.down.breaks[0] - f.x0 + f.speed * f.t0) / (f.speed - z.down.speed), _DOWN
+
+
+def step(sim):
+    """Process the next event of the fast configuration; return (t, x, kind, emitted).
+
+    Returns None, changing nothing, when the event would leave the configuration (a downhill
+    slope that would make the front retreat).
+    """
+    m = sim.model
+    z = sim._zones[0]
+    f = z.lower
+    up, down = z.up, z.down
+    t, kind = next_event(sim)
+    if kind is _UP:
+        up.segments.pop()
+        up.breaks.pop()
+        h_x, b = up.segments[0]
+        R_x = laws.wall_emitted_slope(m, h_x, sim._inflow.slope(t))
+        if R_x == down.segments[0][0]:
+            return t, m.zero, kind, None
+        q = -down.speed * t                              # the wall's downhill coordinate now
+        slope, b = down.segments[0]
+        down.segments.append((R_x, b + (slope - R_x) * q))  # continuous at the wall
+        down.breaks.append(q)
+        return t, m.zero, kind, R_x
+    R_x = down.segments[1][0]
+    if not laws.front_regime_B_advances(m, R_x):
+        return None
+    x = f.x0 + f.speed * (t - f.t0)
+    down.segments.popleft()
+    down.breaks.popleft()
+    s = laws.front_regime_B_speed(m, R_x, f.ahead)
+    f.x0, f.t0, f.speed = x, t, s
+    sigma = laws.front_emitted_slope(m, s, f.ahead)
+    slope, b = up.segments[0]
+    if sigma != slope:
+        q = x - up.speed * t
+        up.segments.appendleft((sigma, b + (slope - sigma) * q))   # h continuous at the front
+        up.breaks.appendleft(q)
+    else:
+        sigma = None
+    return t, x, kind, sigma
