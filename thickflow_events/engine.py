@@ -146,8 +146,9 @@ class Simulation:
         the zone concerned (n_u, n_d its breaks in flight of each family).
         """
         if self._in_fast or (self._fast_allowed and fastpath.ready(self)):
-            self._in_fast = True
-            self._queue = EventQueue()               # the fast path keeps no queue
+            if not self._in_fast:
+                self._in_fast = True
+                self._queue = EventQueue()           # the fast path keeps no queue
             out = fastpath.step(self)
             if out is not None:
                 t, x, kind, emitted = out

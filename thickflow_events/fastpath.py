@@ -80,7 +80,7 @@ def step(sim):
         up.segments.pop()
         up.breaks.pop()
         h_x, b = up.segments[0]
-        R_x = laws.wall_emitted_slope(m, h_x, sim._inflow.slope(t))
+        R_x = laws.wall_emitted_slope(m, h_x, m.zero)     # r0 is constant from now on
         if R_x == down.segments[0][0]:
             return t, m.zero, kind, None
         q = -down.speed * t                              # the wall's downhill coordinate now

@@ -59,6 +59,16 @@ def coefficients(v, v_u, theta_f):
     return k, v * k * theta_f
 
 
+def derived_constants(v, v_u, theta_f) -> dict:
+    """The constant combinations the laws use, computed once per model.
+
+    ``k``, ``c``, ``k_theta = k theta_f`` (the slope R_x that separates advance from retreat),
+    ``vu_theta = v_u theta_f`` and ``wall_gain = k v_u / v`` (MODEL.md 2, 3.1, 3.2).
+    """
+    k, c = coefficients(v, v_u, theta_f)
+    return {"k": k, "c": c, "k_theta": k * theta_f, "vu_theta": v_u * theta_f, "wall_gain": k * v_u / v}
+
+
 def uphill_speed(model):
     """Speed of the uphill characteristics and of every break of h: ``+v_u`` (MODEL.md 2)."""
     return model.v_u
@@ -97,8 +107,8 @@ def wall_emitted_slope(model, h_x, dr0_dt):
     ``R_x = k theta_f + (k v_u / v)(theta_f - h_x) + r0'(t) / v``, where h_x is the uphill slope
     arriving at the wall. It follows from r(0, t) = r0(t) and the downhill law R_t - v R_x = -c.
     """
-    v, k, theta_f = model.v, model.k, model.theta_f
-    return k * theta_f + (k * model.v_u / v) * (theta_f - h_x) + dr0_dt / v
+    R_x = model.k_theta + model.wall_gain * (model.theta_f - h_x)
+    return R_x + dr0_dt / model.v if dr0_dt else R_x
 
 
 def wall_invariant(model, r0, h_wall, t):
@@ -115,7 +125,7 @@ def front_regime_A_speed(model):
 
 def front_regime_A_rate(model, g_slope):
     """Rate of the jump r- behind a regime-A front: ``d r-/dt = -v k (theta_f - g')`` (MODEL.md 3.2)."""
-    return -model.v * model.k * (model.theta_f - g_slope)
+    return -model.c + model.v * model.k * g_slope
 
 
 def front_regime_B_advances(model, R_x) -> bool:
@@ -123,7 +133,7 @@ def front_regime_B_advances(model, R_x) -> bool:
 
     In float mode a slope within rounding of ``k theta_f`` counts as equal (the front retreats).
     """
-    edge = model.k * model.theta_f
+    edge = model.k_theta
     return R_x > edge + _slack(model, edge)
 
 
@@ -142,12 +152,12 @@ def front_regime_B_speed(model, R_x, g_slope):
     The law holds for ``R_x > k theta_f``, where it gives a speed in (-v, 0), or exactly -v over a
     critical slope ``g' = theta_f``; anything else raises ``UnsupportedRegimeError``.
     """
-    v, k, theta_f = model.v, model.k, model.theta_f
+    v, k_theta = model.v, model.k_theta
     law = "advancing front, regime B (MODEL.md 3.2)"
-    if not R_x > k * theta_f:
+    if not R_x > k_theta:
         raise UnsupportedRegimeError(
-            law=law, detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {k * theta_f}")
-    s = v * (k * theta_f - R_x) / (R_x - k * g_slope)
+            law=law, detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {k_theta}")
+    s = v * (k_theta - R_x) / (R_x - model.k * g_slope if g_slope else R_x)
     if -v - _slack(model, v) <= s < -v:
         s = -v                                    # rounding, over a critical slope
     if not -v <= s < 0:
@@ -160,8 +170,7 @@ def front_emitted_slope(model, s, g_slope):
 
     It follows from h being continuous at the front, for both advancing regimes.
     """
-    v_u = model.v_u
-    return (v_u * model.theta_f - s * g_slope) / (v_u - s)
+    return (model.vu_theta - s * g_slope if g_slope else model.vu_theta) / (model.v_u - s)
 
 
 def front_retreat_speed(model, h_x, r_x):

@@ -26,7 +26,7 @@ class ThickFlow:
     (True, Fraction(10, 13), Fraction(3, 26))
     """
 
-    __slots__ = ("v", "v_u", "theta_f", "mode", "k", "c", "zero")
+    __slots__ = ("v", "v_u", "theta_f", "mode", "k", "c", "k_theta", "vu_theta", "wall_gain", "zero")
 
     def __init__(self, v, v_u, theta_f, *, exact: bool | None = None):
         raw = {"v": v, "v_u": v_u, "theta_f": theta_f}
@@ -37,8 +37,8 @@ class ThickFlow:
             raise TypeError(f"exact must be True, False or None (got {exact!r})")
         mode = decide_mode(raw, exact)
         vals = {name: to_mode(value, mode, name) for name, value in raw.items()}
-        k, c = laws.coefficients(vals["v"], vals["v_u"], vals["theta_f"])
-        for name, value in (*vals.items(), ("mode", mode), ("k", k), ("c", c),
+        derived = laws.derived_constants(vals["v"], vals["v_u"], vals["theta_f"])
+        for name, value in (*vals.items(), *derived.items(), ("mode", mode),
                             ("zero", to_mode(0, mode, "zero"))):
             object.__setattr__(self, name, value)
 
