@@ -90,33 +90,52 @@ class Simulation:
         if not isinstance(model, ThickFlow):
             raise TypeError(f"model must be a ThickFlow (got {model!r}); "
                             f"build one with ThickFlow(v=..., v_u=..., theta_f=...)")
+        zero = model.zero
+        pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
+        self._restore(model, inflow=inflow_function(model, r0=r0, inflow=inflow),
+                      initial=PiecewiseLinear(pts), static=StaticProfile(pts), time=zero, count=0,
+                      mass0=None, check=check, fast=fast, history=history)
+        if self._inflow.right(zero) > 0:
+            self._birth(zero)
+        self._schedule_inflow(zero)
+
+    def _restore(self, model, *, inflow, initial, static, time, count, mass0, check, fast, history=False):
+        """Set every field of a simulation with no zone yet (a new run, or one read from a checkpoint)."""
         self.model = model
         self.exact = model.mode == EXACT
         zero = model.zero
-        self._inflow = inflow_function(model, r0=r0, inflow=inflow)
-        pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
-        self._static = StaticProfile(pts)
-        self._initial = PiecewiseLinear(pts)
-        self.time = zero
+        self._inflow = inflow
+        self._static = static
+        self._initial = initial
+        self.time = time
         self._check_each = bool(check)
         self.history = [] if history else None
         self._track = bool(history)
         self._ended_breaks = [] if history else None
         self._ended_boundaries = []
-        self._count = 0
+        self._count = count
         self._zones: list[Zone] = []
         self._wall = Boundary("wall", None, zero, zero, zero, self._track)
         self._wall_zone: Zone | None = None
         self._inflow_owner = _Owner()
         self._queue = EventQueue()
+        self._fast_option = bool(fast)
         self._fast_allowed = bool(fast) and not self._track and not self._check_each
         self._in_fast = False
         self._cache = None
-        self._mass0 = self._mass_now()
+        self._mass0 = self._mass_now() if mass0 is None else mass0
         self._cache = None
-        if self._inflow.right(zero) > 0:
-            self._birth(zero)
-        self._schedule_inflow(zero)
+
+    def to_json(self) -> str:
+        """The whole state as a JSON string, exact values as "p/q" (see ``thickflow_events.io``)."""
+        from . import io
+        return io.to_json(self)
+
+    @classmethod
+    def from_json(cls, text: str) -> "Simulation":
+        """Resume from ``to_json`` output into exactly the same event stream; ValueError names a bad field."""
+        from . import io
+        return io.from_json(cls, text)
 
     # --- public API ---------------------------------------------------------------------------
 

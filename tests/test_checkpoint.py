@@ -1,0 +1,124 @@
+"""Checkpoints: to_json / from_json resume into exactly the same event stream, and refuse corrupt input."""
+
+import json
+from fractions import Fraction as F
+
+import pytest
+
+import thickflow_events as tfe
+
+M = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+SCENARIOS = {
+    "paper": dict(r0=1),
+    "critical pile (retreat)": dict(r0=1, pile=[(-4, 0), (0, 2)]),
+    "pile": dict(r0=1, pile=[(-6, 0), (-4, F(1, 2)), (-1, 1), (0, F(3, 2))]),
+    "ramp": dict(inflow=[(0, F(1, 2)), (30, 2)]),
+    "jump down (detachment)": dict(inflow=[(0, 1), (15, 1), (15, F(1, 5))]),
+    "stop and restart": dict(inflow=[(0, 1), (20, 1), (20, 0), (40, 0), (40, 1)]),
+}
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+@pytest.mark.parametrize("cut", [1, 4, 9, 17])
+def test_resume_gives_the_same_event_stream(name, cut):
+    """Resuming mid-run from JSON gives exactly the events and profiles of the uninterrupted run."""
+    a = tfe.Simulation(M, **SCENARIOS[name])
+    a.run_events(cut)
+    b = tfe.Simulation.from_json(a.to_json())
+    assert b.time == a.time and b.event_count == a.event_count and b.mass() == a.mass()
+    assert b.profiles() == a.profiles()
+    assert b.run_events(25) == a.run_events(25)
+    t = a.time + F(7, 3)
+    a.run_until(t)
+    b.run_until(t)
+    assert b.profiles() == a.profiles() and b.zones() == a.zones()
+
+
+def test_resume_in_float_mode_is_bit_identical():
+    """A float checkpoint round-trips every float exactly, so the resumed events are identical."""
+    m = tfe.ThickFlow(0.3, 1.0, 0.5)
+    a = tfe.Simulation(m, inflow=[(0.0, 1.0), (15.0, 1.0), (15.0, 0.2)])
+    a.run_events(6)
+    b = tfe.Simulation.from_json(a.to_json())
+    assert b.run_events(20) == a.run_events(20)
+
+
+def test_resume_from_the_fast_path():
+    """A run on the fast path checkpoints and resumes (back onto the fast path) with the same events."""
+    a = tfe.Simulation(M, r0=1)
+    a.run_events(50)
+    assert a._in_fast
+    b = tfe.Simulation.from_json(a.to_json())
+    assert b.run_events(40) == a.run_events(40) and b._in_fast
+
+
+def test_the_json_is_versioned_and_exact():
+    """The checkpoint names its format and version, and writes exact values as 'p/q' strings."""
+    sim = tfe.Simulation(M, r0=1)
+    sim.run_events(3)
+    data = json.loads(sim.to_json())
+    assert data["format"] == "thickflow_events.checkpoint" and data["version"] == 1
+    assert data["time"] == "143/5" and data["model"] == {"v": "3/10", "v_u": "1", "theta_f": "1/2"}
+
+
+def good():
+    sim = tfe.Simulation(M, inflow=[(0, 1), (15, 1), (15, F(1, 5))])
+    sim.run_events(5)
+    return json.loads(sim.to_json())
+
+
+def corrupt(mutate):
+    data = good()
+    mutate(data)
+    return json.dumps(data)
+
+
+@pytest.mark.parametrize("mutate,field", [
+    (lambda d: d.update(version=2), "version"),
+    (lambda d: d.update(format="other"), "format"),
+    (lambda d: d.pop("static"), "static"),
+    (lambda d: d.pop("queue"), "queue"),
+    (lambda d: d["model"].pop("theta_f"), "model.theta_f"),
+    (lambda d: d.update(time="1/0"), "time"),
+    (lambda d: d.update(time=2.5), "time"),
+    (lambda d: d["model"].update(v="-3/10"), "model"),
+    (lambda d: d["zones"][0]["up"]["segments"].append(["1", "2"]), "zones[0].up"),
+    (lambda d: d["zones"][0]["lower"].update(regime="C"), "zones[0].lower.regime"),
+    (lambda d: d["queue"][0].update(kind="teleport"), "queue[0].kind"),
+    (lambda d: d["queue"][0].update(owner=["zone", 9, "lower"]), "queue[0].owner"),
+    (lambda d: d.update(mode="decimal"), "mode"),
+])
+def test_bad_checkpoints_are_value_errors_naming_the_field(mutate, field):
+    """A wrong version, a missing field, a non-rational value or a bad reference raises ValueError naming it."""
+    with pytest.raises(ValueError) as info:
+        tfe.Simulation.from_json(corrupt(mutate))
+    assert field in str(info.value)
+
+
+def test_a_state_that_breaks_an_invariant_is_refused():
+    """A consistent-looking checkpoint whose state breaks an invariant is never resumed."""
+    def lift(d):
+        slope, b = d["zones"][0]["up"]["segments"][0]
+        d["zones"][0]["up"]["segments"][0] = [slope, str(F(b) + 1)]   # h jumps at the front
+    with pytest.raises(ValueError, match="invariant"):
+        tfe.Simulation.from_json(corrupt(lift))
+
+
+def test_a_queue_that_does_not_match_the_state_is_refused():
+    """A scheduled time that the state would not give is refused."""
+    def shift(d):
+        d["queue"][0]["time"] = str(F(d["queue"][0]["time"]) + 1)
+    with pytest.raises(ValueError, match="queue"):
+        tfe.Simulation.from_json(corrupt(shift))
+
+
+def test_not_json_is_refused():
+    """Garbage is a ValueError, not a crash."""
+    with pytest.raises(ValueError, match="JSON"):
+        tfe.Simulation.from_json("{not json")
+
+
+def test_history_runs_are_not_checkpointed_silently():
+    """to_json on a run with history=True refuses rather than dropping the history."""
+    with pytest.raises(ValueError, match="history"):
+        tfe.Simulation(M, r0=1, history=True).to_json()
