@@ -25,7 +25,7 @@ def test_run_prints_twenty_exact_events_and_the_summary(capsys):
     assert "26/3" in rows[0] and "-13/5" in rows[0]
     assert "lambda (spacing of the stalls): 13/5" in out
     assert "stall positions x_m: -13/5, -26/5, -39/5, -52/5, -13," in out
-    assert out.count("equal") == 10 and "differs" not in out
+    assert "against eq. (12): 10 of 10 equal" in out and "differs" not in out
 
 
 def test_run_json_is_exact(capsys):
@@ -164,3 +164,44 @@ def test_sweep_bad_values_exit_2_naming_them(capsys, argv, word):
         main(argv)
     assert info.value.code == 2
     assert word in capsys.readouterr().err
+
+
+def test_run_with_a_schedule_and_a_pile(capsys):
+    """--inflow and --pile run those scenarios; the summary says the closed forms do not apply."""
+    code, out, _ = run(capsys, "run", "--inflow", "0:1,20:1,20:0", "--pile=-4:0,0:1", "--events", "6")
+    assert code == 0 and "pouring_stopped" in out and "paper's problem" in out
+
+
+def test_bad_pile_exits_2_naming_the_segment(capsys):
+    """A pile steeper than theta_f exits with code 2 and names the segment."""
+    with pytest.raises(SystemExit) as info:
+        main(["run", "--pile=-1:0,0:1"])
+    assert info.value.code == 2 and "segment 0" in capsys.readouterr().err
+
+
+def test_checkpoint_and_resume_lose_nothing(tmp_path, capsys):
+    """A run checkpointed every N events resumes from the file into exactly the same events."""
+    ck = tmp_path / "run.json"
+    code, full, _ = run(capsys, "run", "--events", "30", "--format", "csv")
+    code, first, _ = run(capsys, "run", "--events", "12", "--checkpoint", str(ck), "--every", "5", "--format", "csv")
+    assert code == 0 and ck.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]      # written atomically
+    code, rest, _ = run(capsys, "run", "--resume", str(ck), "--events", "18", "--format", "csv")
+    assert code == 0
+    assert full.splitlines()[1:] == first.splitlines()[1:] + rest.splitlines()[1:]
+
+
+def test_resume_refuses_model_flags(tmp_path, capsys):
+    """--resume with --v (or any scenario flag) exits 2: the checkpoint holds the model."""
+    ck = tmp_path / "run.json"
+    run(capsys, "run", "--events", "2", "--checkpoint", str(ck))
+    with pytest.raises(SystemExit) as info:
+        main(["run", "--resume", str(ck), "--v", "1/2"])
+    assert info.value.code == 2 and "--v" in capsys.readouterr().err
+
+
+def test_long_run_table_shows_both_ends_and_stays_quiet_off_a_terminal(capsys):
+    """A long run prints its first and last events and, with stderr not a terminal, no progress bar."""
+    code, out, err = run(capsys, "run", "--float", "--events", "5000")
+    assert code == 0 and "... 4960 more events ..." in out and "5000 events;" in out
+    assert err == ""

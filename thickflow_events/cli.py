@@ -22,7 +22,11 @@ import argparse
 import csv
 import io
 import json
+import os
 import sys
+import tempfile
+import time
+from collections import deque
 from fractions import Fraction
 
 from . import analytic
@@ -88,6 +92,21 @@ def _positive_int(text: str):
     return n
 
 
+def _pairs(text: str):
+    """Parse 'a:b,c:d' into [(a, b), (c, d)] of numbers.
+
+    >>> _pairs("0:1,20:1,20:0")
+    [(Fraction(0, 1), Fraction(1, 1)), (Fraction(20, 1), Fraction(1, 1)), (Fraction(20, 1), Fraction(0, 1))]
+    """
+    out = []
+    for item in text.split(","):
+        a, sep, b = item.strip().partition(":")
+        if not sep:
+            raise argparse.ArgumentTypeError(f"{item!r} is not a pair; write a:b, e.g. 0:1,20:1,20:0")
+        out.append((_number(a), _number(b)))
+    return out
+
+
 def _show(value) -> str:
     if value is None:
         return "-"
@@ -103,11 +122,18 @@ def _approx(value) -> str:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="thickflow", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command")
-    run = sub.add_parser("run", help="pour onto an empty floor and print the events and a summary")
-    run.add_argument("--v", type=_number, default=PAPER["v"], help="rolling speed v (default 3/10)")
-    run.add_argument("--vu", type=_number, default=PAPER["vu"], help="uphill speed v_u (default 1)")
-    run.add_argument("--theta", type=_number, default=PAPER["theta"], help="repose slope theta_f (default 1/2)")
-    run.add_argument("--r0", type=_number, default=PAPER["r0"], help="inflow thickness r0 (default 1)")
+    run = sub.add_parser("run", help="pour (by default onto an empty floor) and print the events and a summary")
+    run.add_argument("--v", type=_number, help="rolling speed v (default 3/10)")
+    run.add_argument("--vu", type=_number, help="uphill speed v_u (default 1)")
+    run.add_argument("--theta", type=_number, help="repose slope theta_f (default 1/2)")
+    run.add_argument("--r0", type=_number, help="constant inflow thickness r0 (default 1)")
+    run.add_argument("--inflow", type=_pairs, help="inflow schedule t:r0,t:r0,... (a repeated t is a jump), "
+                                                   "e.g. 0:1,20:1,20:0 to stop at t = 20")
+    run.add_argument("--pile", type=_pairs, help="initial static pile x:h,...,0:h (x ascending, ending at 0); "
+                                                 "write --pile=-4:0,0:2 (with =) since it starts with a minus")
+    run.add_argument("--checkpoint", metavar="FILE", help="write a checkpoint to FILE (atomically) every --every events")
+    run.add_argument("--every", type=_positive_int, default=100000, help="events between checkpoints (default 100000)")
+    run.add_argument("--resume", metavar="FILE", help="resume from a checkpoint; --events/--periods count from there")
     mode = run.add_mutually_exclusive_group()
     mode.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
                       help="exact rational arithmetic (the default for rational inputs)")
@@ -209,50 +235,174 @@ def _cmd_sweep(args, parser) -> int:
     return 0
 
 
+KEEP = 20          # events shown at each end of a long table
+
+
+class _Progress:
+    """A progress bar on stderr, only when stderr is a terminal."""
+
+    def __init__(self, total):
+        self.total = total
+        self.on = total is not None and total > 2000 and sys.stderr.isatty()
+        self.last = 0.0
+
+    def update(self, done):
+        if not self.on:
+            return
+        now = time.monotonic()
+        if now - self.last < 0.2 and done < self.total:
+            return
+        self.last = now
+        frac = done / self.total
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {done}/{self.total} events")
+        sys.stderr.flush()
+
+    def close(self):
+        if self.on:
+            sys.stderr.write("\n")
+
+
+def _write_atomically(path, text):
+    """Write text to path through a temporary file and a rename, so a crash never leaves half a file."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".thickflow-", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _build(args):
+    """The simulation the flags ask for: resumed from a checkpoint, or new."""
+    given = [f"--{n}" for n in ("v", "vu", "theta", "r0", "inflow", "pile") if getattr(args, n) is not None]
+    if args.resume:
+        if given:
+            raise ValueError(f"{', '.join(given)} cannot be combined with --resume: the checkpoint holds them")
+        with open(args.resume, encoding="utf-8") as fh:
+            return Simulation.from_json(fh.read())
+    if args.r0 is not None and args.inflow is not None:
+        raise ValueError("give either --r0 or --inflow, not both")
+    model = ThickFlow(PAPER["v"] if args.v is None else args.v, PAPER["vu"] if args.vu is None else args.vu,
+                      PAPER["theta"] if args.theta is None else args.theta, exact=args.exact)
+    flow = dict(inflow=args.inflow) if args.inflow is not None else dict(r0=PAPER["r0"] if args.r0 is None else args.r0)
+    return Simulation(model, pile=args.pile, **flow)
+
+
+class _Record:
+    """What a run keeps for its report: the first and last events, and running summaries."""
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.head, self.tail = [], deque(maxlen=KEEP)
+        self.count = 0
+        self.stalls, self.widths = deque(maxlen=KEEP), []
+        self.first_stalls = []
+        self.wall_slopes = deque(maxlen=KEEP)
+        self.slope_checks = 0
+        self.slope_equal = 0
+        self.worst = None
+        self.oracle = None
+        if not sim._inflow.breakpoints and not sim._initial.breakpoints and sim._initial.constant_left == 0:
+            self.oracle = analytic.PouringSolution.from_model(sim.model, sim.r0())
+        self.last_stall = None
+        self.width_range = None
+
+    def add(self, ev):
+        self.count += 1
+        (self.head if len(self.head) < KEEP else self.tail).append(ev)
+        if ev.kind in (EventKind.DOWNHILL_AT_FRONT, EventKind.FRONT_A_TO_B):
+            if self.last_stall is not None:
+                w = self.last_stall - ev.x
+                lo, hi = self.width_range or (w, w)
+                self.width_range = (min(lo, w), max(hi, w))
+                if len(self.widths) < 2 * KEEP:
+                    self.widths.append(w)
+            elif self.oracle is not None:
+                w = -ev.x
+                self.width_range = (w, w)
+                self.widths.append(w)
+            self.last_stall = ev.x
+            if len(self.first_stalls) < KEEP:
+                self.first_stalls.append(ev.x)
+            else:
+                self.stalls.append(ev.x)
+        if ev.kind is EventKind.UPHILL_AT_WALL and self.oracle is not None:
+            m = (ev.index + 1) // 2 if ev.index % 2 == 0 else None
+            if m is not None:
+                slope = self.sim.profiles()[1].slope(self.sim.model.zero, side="left")
+                paper = self.oracle.slope(m + 1)
+                self.slope_checks += 1
+                self.slope_equal += slope == paper
+                diff = abs(slope - paper)
+                self.worst = diff if self.worst is None or diff > self.worst else self.worst
+                self.wall_slopes.append({"m": m + 1, "slope": slope, "eq12": paper, "equal": slope == paper})
+
+    def rows(self):
+        return self.head + list(self.tail)
+
+
 def _simulate(args):
-    model = ThickFlow(args.v, args.vu, args.theta, exact=args.exact)
-    sim = Simulation(model, r0=args.r0)
+    sim = _build(args)
+    model = sim.model
     for name in ("periods", "events"):
         value = getattr(args, name)
         if value is not None and value < 1:
             raise ValueError(f"--{name} must be a whole number >= 1 (got {value})")
-    rows = []
-    wall_slopes = []
-
-    def record(ev):
-        rows.append(ev)
-        if ev.kind is EventKind.UPHILL_AT_WALL:
-            wall_slopes.append(sim.profiles()[1].slope(model.zero, side="left"))
-
-    if args.until is not None:
-        until = model.number(args.until, "--until")
-        while sim.next_event_time() is not None and sim.next_event_time() <= until:
-            record(sim.step())
+    rec = _Record(sim)
+    until = model.number(args.until, "--until") if args.until is not None else None
+    total = None if until is not None else (args.events if args.events is not None else 2 * (args.periods or 10))
+    progress = _Progress(total)
+    done = 0
+    try:
+        while True:
+            if total is not None and done >= total:
+                break
+            if until is not None:
+                nxt = sim.next_event_time()
+                if nxt is None or nxt > until:
+                    break
+            ev = sim.step()
+            if ev is None:
+                break
+            done += 1
+            rec.add(ev)
+            if args.checkpoint and done % args.every == 0:
+                _write_atomically(args.checkpoint, sim.to_json())
+            if done % 1000 == 0:
+                progress.update(done)
+    finally:
+        progress.close()
+    if until is not None:
         sim.run_until(until)
-    else:
-        n = args.events if args.events is not None else 2 * (args.periods or 10)
-        for _ in range(n):
-            record(sim.step())
-    return model, sim, rows, wall_slopes
+    if args.checkpoint:
+        _write_atomically(args.checkpoint, sim.to_json())
+    return model, sim, rec
 
 
-def _summary(model, sim, rows, wall_slopes, r0):
-    oracle = analytic.PouringSolution.from_model(model, r0)
-    stalls = [ev.x for ev in rows if ev.kind is not EventKind.UPHILL_AT_WALL]
-    widths = [a - b for a, b in zip([model.zero] + stalls, stalls)]
-    slopes = []
-    for m, slope in enumerate(wall_slopes, start=1):
-        paper = oracle.slope(m + 1)
-        slopes.append({"m": m + 1, "slope": slope, "eq12": paper, "equal": slope == paper})
-    return {
+def _summary(model, sim, rec):
+    out = {
         "time": sim.time,
         "front": sim.front,
+        "zones": sim.zones(),
         "mass": sim.mass(),
-        "layer_widths": widths,
-        "lambda_formula": oracle.layer_width,
-        "stall_positions": stalls,
-        "slopes": slopes,
+        "events": rec.count,
+        "layer_widths": rec.widths,
+        "layer_width_range": list(rec.width_range) if rec.width_range else None,
+        "stall_positions": rec.first_stalls + list(rec.stalls),
     }
+    if rec.oracle is not None:
+        out["lambda_formula"] = rec.oracle.layer_width
+        out["slopes"] = list(rec.wall_slopes)
+        out["slopes_checked"] = rec.slope_checks
+        out["slopes_equal"] = rec.slope_equal
+    return out
 
 
 def _jsonable(value):
@@ -272,29 +422,41 @@ def _event_dict(ev):
             "emitted": ev.emitted, "front_speed": ev.front_speed}
 
 
-def _render_table(model, rows, summary) -> str:
+def _render_table(model, rec, summary) -> str:
     out = io.StringIO()
     mode = "exact" if model.exact else "float"
     out.write(f"thickflow run: v = {_show(model.v)}, v_u = {_show(model.v_u)}, "
               f"theta_f = {_show(model.theta_f)}, {mode} arithmetic\n\n")
     head = ("n", "kind", "time", "time ~", "x", "x ~", "emitted slope", "front speed")
+    rows = rec.rows()
     table = [head] + [
         (str(ev.index), ev.kind.value, _show(ev.time), _approx(ev.time), _show(ev.x), _approx(ev.x),
          _show(ev.emitted), _show(ev.front_speed)) for ev in rows]
     widths = [max(len(row[i]) for row in table) for i in range(len(head))]
-    for row in table:
+    for i, row in enumerate(table):
+        if i == len(rec.head) + 1 and rec.count > len(rows):
+            out.write(f"  ... {rec.count - len(rows)} more events ...\n")
         out.write("  ".join(cell.rjust(w) for cell, w in zip(row, widths)).rstrip() + "\n")
     s = summary
     out.write("\nsummary\n")
-    out.write(f"  time {_show(s['time'])}, front at x = {_show(s['front'])}, mass {_show(s['mass'])}\n")
-    distinct = sorted(set(s["layer_widths"]), key=float)
-    out.write(f"  layer width lambda (spacing of the stalls): {', '.join(_show(w) for w in distinct)}"
-              f"   [(v + v_u) r0 / (v_u theta_f) = {_show(s['lambda_formula'])}]\n")
-    out.write(f"  stall positions x_m: {', '.join(_show(x) for x in s['stall_positions'])}\n")
-    out.write("  slope at the wall after each uphill arrival, against eq. (12):\n")
-    for row in s["slopes"]:
-        mark = "equal" if row["equal"] else f"differs by {_approx(row['slope'] - row['eq12'])}"
-        out.write(f"    m = {row['m']}: {_show(row['slope'])}   eq. (12): {_show(row['eq12'])}   {mark}\n")
+    out.write(f"  {s['events']} events; time {_show(s['time'])}, front at x = {_show(s['front'])}, "
+              f"mass {_show(s['mass'])}\n")
+    if s["layer_width_range"]:
+        lo, hi = s["layer_width_range"]
+        width = _show(lo) if lo == hi else f"from {_show(lo)} to {_show(hi)}"
+        formula = f"   [(v + v_u) r0 / (v_u theta_f) = {_show(s['lambda_formula'])}]" if "lambda_formula" in s else ""
+        out.write(f"  layer width lambda (spacing of the stalls): {width}{formula}\n")
+    stalls = s["stall_positions"]
+    more = ", ..." if rec.count > len(rows) and len(stalls) >= 2 * KEEP else ""
+    out.write(f"  stall positions x_m: {', '.join(_show(x) for x in stalls[:KEEP])}{more}\n")
+    if "slopes" in s:
+        out.write(f"  slope at the wall after each uphill arrival, against eq. (12): "
+                  f"{s['slopes_equal']} of {s['slopes_checked']} equal\n")
+        for row in s["slopes"][:10]:
+            mark = "equal" if row["equal"] else f"differs by {_approx(row['slope'] - row['eq12'])}"
+            out.write(f"    m = {row['m']}: {_show(row['slope'])}   eq. (12): {_show(row['eq12'])}   {mark}\n")
+    else:
+        out.write("  (eq. (12) and the closed forms are for the paper's problem: constant r0 on an empty floor)\n")
     return out.getvalue()
 
 
@@ -309,14 +471,14 @@ def _render_csv(rows) -> str:
 
 
 def _cmd_run(args) -> int:
-    model, sim, rows, wall_slopes = _simulate(args)
-    summary = _summary(model, sim, rows, wall_slopes, sim.r0())
+    model, sim, rec = _simulate(args)
+    summary = _summary(model, sim, rec)
     if args.format == "table":
-        text = _render_table(model, rows, summary)
+        text = _render_table(model, rec, summary)
     elif args.format == "csv":
-        text = _render_csv(rows)
+        text = _render_csv(rec.rows())
     else:
-        text = json.dumps(_jsonable({"events": [_event_dict(ev) for ev in rows], "summary": summary}),
+        text = json.dumps(_jsonable({"events": [_event_dict(ev) for ev in rec.rows()], "summary": summary}),
                           indent=1) + "\n"
     if args.output:
         with open(args.output, "w", encoding="utf-8") as fh:
