@@ -15,6 +15,7 @@ from .engine import Simulation
 from .events import Event, EventKind
 from .errors import UnsupportedRegimeError
 from .model import ThickFlow
+from .observe import record
 from .piecewise import PiecewiseLinear
 from .sweep import sweep
 
@@ -26,6 +27,7 @@ __all__ = [
     "PiecewiseLinear",
     "UnsupportedRegimeError",
     "sweep",
+    "record",
 ]
 
 __version__ = "0.1.0"

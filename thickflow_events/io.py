@@ -49,7 +49,16 @@ def _boundary(b: Boundary) -> dict:
 
 
 def to_json(sim) -> str:
-    """The state of ``sim`` as a JSON string (see the module docstring). Runtime complexity: O(n)."""
+    """The state of ``sim`` as a JSON string (see the module docstring). Runtime complexity: O(n).
+
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> _ = sim.run_events(3)
+    >>> again = tfe.Simulation.from_json(sim.to_json())
+    >>> again.time, again.step() == sim.step()
+    (Fraction(143, 5), True)
+    """
     if sim._track:
         raise ValueError("to_json() does not save the history of a Simulation(..., history=True); "
                          "checkpoint a run made without history")
