@@ -78,6 +78,7 @@ def to_json(sim) -> str:
         "format": FORMAT,
         "version": VERSION,
         "mode": sim.model.mode,
+        "backend": sim.model.backend,
         "model": {"v": _num(sim.model.v), "v_u": _num(sim.model.v_u), "theta_f": _num(sim.model.theta_f)},
         "inflow": {"points": [[_num(p) for p in pt] for pt in sim._inflow.points],
                    "constant": _num(sim._inflow.constant_left)},
@@ -104,13 +105,14 @@ class _Reader:
 
     def __init__(self, mode):
         self.mode = mode
+        self.rational = Fraction
 
     def num(self, value, field):
         if self.mode == "exact":
             if not isinstance(value, str):
                 raise ValueError(f"checkpoint field {field} must be a rational written 'p/q' (got {value!r})")
             try:
-                return Fraction(value)
+                return self.rational(value)
             except (ValueError, ZeroDivisionError):
                 raise ValueError(f"checkpoint field {field} is not a rational (got {value!r})") from None
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
@@ -201,10 +203,15 @@ def from_json(cls, text: str):
     rd = _Reader(mode)
     mdl = _get(data, "model", "model", dict)
     params = {k: rd.num(_get(mdl, k, f"model.{k}"), f"model.{k}") for k in ("v", "v_u", "theta_f")}
+    backend = data.get("backend", "fractions")
+    if backend not in ("fractions", "gmpy2"):
+        raise ValueError(f"checkpoint field backend must be 'fractions' or 'gmpy2' (got {backend!r})")
     try:
-        model = ThickFlow(**params, exact=mode == "exact")
+        model = ThickFlow(**params, exact=mode == "exact", backend=backend)
     except (ValueError, TypeError) as exc:
         raise ValueError(f"checkpoint field model: {exc}") from None
+    if mode == "exact":
+        rd.rational = model.rational
     options = _get(data, "options", "options", dict)
     sim = cls.__new__(cls)
     inflow = _function(rd, _get(data, "inflow", "inflow", dict), "inflow")

@@ -32,7 +32,7 @@ def kind_of(value, name: str) -> str:
     """
     if isinstance(value, bool):
         raise TypeError(f"{name} must be a real number, not a bool (got {value!r})")
-    if isinstance(value, (int, Fraction, _abc.Integral, Decimal)):
+    if isinstance(value, (int, Fraction, _abc.Rational, Decimal)):
         return EXACT
     if isinstance(value, (float, _abc.Real)):
         return FLOAT
@@ -79,7 +79,24 @@ def decide_mode(named_values: dict, exact: bool | None = None) -> str:
     return FLOAT
 
 
-def to_mode(value, mode: str, name: str):
+def rational_type(backend: str | None):
+    """The exact number type of a backend: ``fractions.Fraction``, or ``gmpy2.mpq`` for 'gmpy2'.
+
+    >>> rational_type("fractions")
+    <class 'fractions.Fraction'>
+    """
+    if backend in (None, "fractions"):
+        return Fraction
+    if backend == "gmpy2":
+        try:
+            import gmpy2
+        except ImportError:
+            raise ImportError("backend='gmpy2' needs gmpy2: pip install 'thickflow_events[fast]'") from None
+        return gmpy2.mpq
+    raise ValueError(f"backend must be 'fractions' or 'gmpy2' (got {backend!r})")
+
+
+def to_mode(value, mode: str, name: str, rational=Fraction):
     """Convert a user value into the run's number type, or refuse a float in an exact run.
 
     >>> to_mode(3, EXACT, "t")
@@ -95,9 +112,13 @@ def to_mode(value, mode: str, name: str):
             raise TypeError(
                 f"{name} is a float ({value!r}) in an exact run; pass {_float_fix(value)} instead"
             )
-        if isinstance(value, Fraction):
+        if type(value) is rational:
             return value
-        return Fraction(value) if not isinstance(value, _abc.Integral) else Fraction(int(value))
+        if isinstance(value, _abc.Integral):
+            return rational(int(value))
+        if isinstance(value, Decimal):
+            value = Fraction(value)
+        return rational(value) if rational is Fraction else rational(int(value.numerator), int(value.denominator))
     return float(value)
 
 
