@@ -194,3 +194,10 @@ def test_zones_front_and_regime_through_a_stop():
     assert sim.front == lo < hi < 0
     list(sim.events())
     assert sim.front is None
+
+
+def test_ramp_from_zero_at_the_start_is_unsupported():
+    """A schedule that ramps up from 0 at t = 0 is refused at once, naming t = 0, x = 0 and the law."""
+    with pytest.raises(tfe.UnsupportedRegimeError) as info:
+        tfe.Simulation(M, inflow=[(0, 0), (10, 1)])
+    assert info.value.time == 0 and info.value.x == 0 and "MODEL.md 3.3" in info.value.law

@@ -53,6 +53,12 @@ from .zone import Boundary, BoundaryPath, Family, Zone
 __all__ = ["Simulation", "Event", "EventKind"]
 
 
+_RAMP_FROM_ZERO = UnsupportedRegimeError(
+    law="birth of a zone at the wall (MODEL.md 3.3)",
+    detail="the inflow ramps up continuously from 0; the laws give a front born in regime A by a "
+           "jump of r0 only: start the pouring with a jump")
+
+
 class _Owner:
     """A queue owner with no state of its own (the inflow schedule)."""
 
@@ -97,6 +103,8 @@ class Simulation:
                       mass0=None, check=check, fast=fast, history=history)
         if self._inflow.right(zero) > 0:
             self._birth(zero)
+        elif self._inflow.slope(zero) > 0:
+            raise _RAMP_FROM_ZERO.at(zero, zero)
         self._schedule_inflow(zero)
 
     def _restore(self, model, *, inflow, initial, static, time, count, mass0, check, fast, history=False):
@@ -463,10 +471,7 @@ class Simulation:
         z = self._wall_zone
         kind, emitted = None, None
         if after == 0 and f.slope(t) > 0:
-            raise UnsupportedRegimeError(
-                law="birth of a zone at the wall (MODEL.md 3.3)",
-                detail="the inflow ramps up continuously from 0; the laws give a front born in regime "
-                       "A by a jump of r0 only: start the pouring with a jump")
+            raise _RAMP_FROM_ZERO
         if z is not None:
             if after > 0:
                 emitted = self._wall_emit(z, t, jump=before != after)
