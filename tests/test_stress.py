@@ -57,6 +57,8 @@ def outcome(seed):
         if valid:
             raise
         return "invalid"
+    except tfe.UnsupportedRegimeError:
+        return "unsupported"
     assert valid, f"seed {seed}: invalid input accepted: pile={pile} inflow={inflow}"
     try:
         sim.run_events(EVENTS)

@@ -14,6 +14,7 @@ by the tests, in ``thickflow_events.analytic``.
 from .engine import Simulation
 from .events import Event, EventKind
 from .errors import UnsupportedRegimeError
+from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
 from .observe import record
 from .piecewise import PiecewiseLinear
@@ -28,6 +29,8 @@ __all__ = [
     "UnsupportedRegimeError",
     "sweep",
     "record",
+    "OpenEdge",
+    "ClosedWall",
 ]
 
 __version__ = "0.1.0"

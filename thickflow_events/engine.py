@@ -46,7 +46,7 @@ from .model import ThickFlow
 from .numbers import EXACT
 from .piecewise import PiecewiseLinear
 from .queue import EventQueue
-from .scenario import inflow_function, pile_points
+from .scenario import far_boundary, inflow_function, pile_points
 from .static import StaticProfile
 from .zone import Boundary, BoundaryPath, Family, Zone
 
@@ -91,25 +91,33 @@ class Simulation:
     ('front_A_to_B', Fraction(26, 3), Fraction(-13, 5))
     """
 
-    def __init__(self, model: ThickFlow, *, r0=None, inflow=None, pile=None,
+    def __init__(self, model: ThickFlow, *, r0=None, inflow=None, pile=None, far=None,
                  check: bool = False, history: bool = False, fast: bool = True):
         if not isinstance(model, ThickFlow):
             raise TypeError(f"model must be a ThickFlow (got {model!r}); "
                             f"build one with ThickFlow(v=..., v_u=..., theta_f=...)")
         zero = model.zero
         pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
+        far = far_boundary(model, far, pts)
         self._restore(model, inflow=inflow_function(model, r0=r0, inflow=inflow),
                       initial=PiecewiseLinear(pts), static=StaticProfile(pts), time=zero, count=0,
-                      mass0=None, check=check, fast=fast, history=history)
+                      mass0=None, check=check, fast=fast, history=history, far=far)
         if self._inflow.right(zero) > 0:
             self._birth(zero)
         elif self._inflow.slope(zero) > 0:
             raise _RAMP_FROM_ZERO.at(zero, zero)
         self._schedule_inflow(zero)
 
-    def _restore(self, model, *, inflow, initial, static, time, count, mass0, check, fast, history=False):
+    def _restore(self, model, *, inflow, initial, static, time, count, mass0, check, fast, history=False,
+                 far=None):
         """Set every field of a simulation with no zone yet (a new run, or one read from a checkpoint)."""
         self.model = model
+        self._far = far                      # None, or (kind 'edge' | 'closed', x, edge height)
+        self._outflow_done = model.zero      # mass that left over an open edge, up to _outflow_t0
+        self._outflow_t0 = None              # since when grains spill (None: nothing spills now)
+        self._outflow_r = model.zero         # r at the edge at _outflow_t0
+        self._steady = False
+        self._steady_owner = _Owner()
         self.exact = model.mode == EXACT
         zero = model.zero
         self._inflow = inflow
@@ -128,7 +136,7 @@ class Simulation:
         self._inflow_owner = _Owner()
         self._queue = EventQueue()
         self._fast_option = bool(fast)
-        self._fast_allowed = bool(fast) and not self._track and not self._check_each
+        self._fast_allowed = bool(fast) and not self._track and not self._check_each and far is None
         self._in_fast = False
         self._cache = None
         self._mass0 = self._mass_now() if mass0 is None else mass0
@@ -299,6 +307,24 @@ class Simulation:
         t = self.time if t is None else self._time_arg(t, "t")
         return self.model.v * self._inflow.integral(self.model.zero, t)
 
+    def outflow(self):
+        """Mass that has left over an open edge so far (exact); 0 without one (MODEL.md 3.5)."""
+        return self._outflow_done + self._outflow_since(self.time)
+
+    def outflow_rate(self):
+        """The flux over an open edge now, ``v r(-L, t)``; 0 when nothing spills."""
+        if self._outflow_t0 is None:
+            return self.model.zero
+        return laws.edge_flux(self.model, self._edge_r(self.time))
+
+    @property
+    def cell_period(self):
+        """For a closed cell, the period ``L/v + L/v_u`` of the exact solution once one zone spans it (MODEL.md 3.5)."""
+        if self._far is None or self._far[0] != "closed":
+            return None
+        L = -self._far[1]
+        return L / self.model.v + L / self.model.v_u
+
     def zones(self) -> list:
         """The rolling intervals ``(x_low, x_high)`` now, from the lowest up."""
         t = self.time
@@ -367,6 +393,8 @@ class Simulation:
         x = self.model.number(x, "x")
         if x > 0:
             raise ValueError(f"x must be <= 0 (the inflow wall is at x = 0); got x = {x!r}")
+        if self._far is not None and x < self._far[1]:
+            raise ValueError(f"x must be >= {self._far[1]} (the far boundary); got x = {x!r}")
         return x
 
     def _where(self, owner, t):
@@ -404,6 +432,8 @@ class Simulation:
                 return below.trail_height(x), below.trail[2], None
         g = self._static
         nxt = g.break_below(x)
+        if nxt is not None and self._far is not None and nxt <= self._far[1]:
+            nxt = None
         if zi > 0 and nxt is not None:
             below = self._zones[zi - 1].upper
             if below.kind == "tail" and nxt < below.trail[0]:
@@ -459,8 +489,9 @@ class Simulation:
 
     def _on_uphill_at_wall(self, t, owner):
         z = owner.zone
+        step = self._carries_step(z.up, -1)
         z.up.absorb_upper(t, self.model.zero)
-        emitted = self._wall_emit(z, t)
+        emitted = self._wall_emit(z, t, jump=step)       # a step in h becomes a downhill jump (MODEL.md 3.5)
         self._reschedule(z, upper=True)
         return self._record(t, self.model.zero, EventKind.UPHILL_AT_WALL, emitted)
 
@@ -558,6 +589,7 @@ class Simulation:
 
     def _on_uphill_at_front(self, t, owner):
         z = owner.zone if isinstance(owner, Boundary) else owner
+        self._refuse_step(z, 0, "retreating front")
         x = z.lower.x(t)
         z.up.absorb_lower(t, x)
         return self._record(t, x, EventKind.UPHILL_AT_FRONT, self._front_set(z, t))
@@ -580,6 +612,78 @@ class Simulation:
             if abs(xb - x) <= self._slack(x):
                 f.x0, f.t0 = xb, t
                 return
+
+    def _on_front_at_far(self, t, owner):
+        """A front reached the far boundary: the zone now ends there (MODEL.md 3.5)."""
+        z = owner.zone
+        kind, x, _ = self._far
+        self._queue.invalidate(owner)
+        self._close_boundary_path(owner, t)
+        edge = Boundary(kind, None, x, t, self.model.zero, self._track)
+        edge.zone = z
+        z.lower = edge
+        emitted = self._far_set(z, t)
+        ev_kind = EventKind.FRONT_AT_EDGE if kind == "edge" else EventKind.FRONT_AT_CLOSED_WALL
+        return self._record(t, x, ev_kind, emitted)
+
+    def _on_downhill_at_far(self, t, owner):
+        z = owner.zone
+        x = owner.x0
+        if owner.kind == "edge":
+            self._spill(z, t)
+        z.down.absorb_lower(t, x)
+        emitted = self._far_set(z, t)
+        kind = EventKind.DOWNHILL_AT_EDGE if owner.kind == "edge" else EventKind.DOWNHILL_AT_CLOSED_WALL
+        return self._record(t, x, kind, emitted)
+
+    def _far_set(self, z, t):
+        """The far boundary emits what the laws give (MODEL.md 3.5); returns the new uphill slope or None."""
+        m = self.model
+        b = z.lower
+        x = b.x0
+        up = z.up
+        if b.kind == "edge":
+            self._outflow_t0, self._outflow_r = t, self._edge_r(t)
+            slope = laws.open_edge_emitted_slope(m)
+            h = self._far[2]
+        else:
+            R, R_x = self._R(z, x, t, 0), z.down.slope(0)
+            if not R_x >= m.k_theta - laws._slack(m, m.k_theta):
+                # the zone detaches from the wall as a retreating front (MODEL.md 3.5, 3.2)
+                front = Boundary("front", "B", x, t, m.zero, self._track)
+                front.zone = z
+                z.lower = front
+                self._queue.invalidate(b)
+                return self._front_set(z, t)
+            slope = laws.closed_wall_emitted_slope(m, R_x)
+            h = laws.closed_wall_height(m, R)
+        emitted = None
+        if up.emit_lower(up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x):
+            emitted = slope
+            if len(up.breaks) == 1:
+                self._schedule_upper(z, t)
+        self._reschedule(z, lower=True)
+        return emitted
+
+    def _edge_r(self, t):
+        """r at the open edge now, on the lowest zone's side."""
+        z = self._zones[0]
+        return self._R(z, self._far[1], t, 0) - self.model.k * self._far[2]
+
+    def _outflow_since(self, t):
+        """What spilled since the last edge event: v times the integral of r(-L), which is linear in t."""
+        if self._outflow_t0 is None:
+            return self.model.zero
+        return laws.edge_flux(self.model, (self._outflow_r + self._edge_r(t)) * (t - self._outflow_t0) / 2)
+
+    def _spill(self, z, t):
+        """Bank the mass spilled up to t (before the edge's downhill segment changes)."""
+        self._outflow_done += self._outflow_since(t)
+        self._outflow_t0 = None
+
+    def _on_steady_state(self, t, owner):
+        self._steady = True
+        return self._record(t, self._far[1], EventKind.STEADY_STATE, None)
 
     def _on_front_A_to_B(self, t, owner):
         z = owner.zone if isinstance(owner, Boundary) else owner
@@ -609,8 +713,23 @@ class Simulation:
         if zi + 1 < len(self._zones):
             self._schedule_lower(self._zones[zi + 1], t)
 
+    def _carries_step(self, up, end):
+        """True when the uphill break at this end of the family is a step in h (a jump of w)."""
+        if not up.breaks:
+            return False
+        i = 0 if end == 0 else len(up.breaks) - 1
+        q = up.breaks[i]
+        return abs(up.value(i + 1, q) - up.value(i, q)) > self._slack(up.value(i, q))
+
+    def _refuse_step(self, z, end, where):
+        if self._carries_step(z.up, end):
+            raise UnsupportedRegimeError(
+                law=f"{where} (MODEL.md 3.3, 3.5)",
+                detail="a step in h reflected by the closed wall reaches it; the laws cover continuous h there")
+
     def _on_uphill_at_tail(self, t, owner):
         z = owner.zone if isinstance(owner, Boundary) else owner
+        self._refuse_step(z, -1, "tail")
         x = z.upper.x(t)
         z.up.absorb_upper(t, x)
         self._tail_set(z, t)
@@ -690,6 +809,8 @@ class Simulation:
                                          detail=f"a front reached the wall while r0 = {self._inflow.right(t)} > 0")
         h = self._h(z, x, t, 0)
         zi = self._index(z)
+        if z.lower.kind == "edge":
+            self._spill(z, t)
         if zi > 0:
             self._clip_trail(self._zones[zi - 1].upper, min(z.lower.x0, x))
         for b in (z.lower, z.upper):
@@ -704,7 +825,7 @@ class Simulation:
             if b is self._wall:
                 b.zone = None
                 self._wall_zone = None
-            else:
+            elif b.kind in ("front", "tail"):
                 self._close_boundary_path(b, t)
         if zi < len(self._zones):
             self._schedule_lower(self._zones[zi], t)
@@ -746,6 +867,18 @@ class Simulation:
         if upper:
             self._schedule_upper(z, t)
         self._schedule_interior(z, t)
+        if z.lower.kind == "edge" and not self._steady:
+            self._schedule_steady(z, t)
+
+    def _schedule_steady(self, z, t):
+        """An open-edge pile is steady once h = theta_f (x + L) + h_edge and r = r0 (MODEL.md 3.5)."""
+        self._queue.invalidate(self._steady_owner)
+        m = self.model
+        times = self._inflow.breakpoints
+        if (z.upper is self._wall and not z.up.breaks and not z.down.breaks and (not times or times[-1] <= t)
+                and z.up.slope(0) == laws.open_edge_emitted_slope(m)
+                and z.down.slope(0) == laws.wall_emitted_slope(m, z.up.slope(0), m.zero)):
+            self._push(t, t, EventKind.STEADY_STATE, self._steady_owner)
 
     def _meet(self, x, s, q, fam, t):
         """Time when a boundary at x moving at s meets the break at coordinate q of ``fam`` (None if never)."""
@@ -766,12 +899,22 @@ class Simulation:
         self._queue.invalidate(f)
         x = f.x(t)
         best = None
+        if f.kind != "front":                       # the far boundary: only downhill arrivals
+            if z.down.breaks:
+                when = self._meet(x, f.speed, z.down.breaks[0], z.down, t)
+                if when is not None:
+                    kind = EventKind.DOWNHILL_AT_EDGE if f.kind == "edge" else EventKind.DOWNHILL_AT_CLOSED_WALL
+                    self._push(when, t, kind, f)
+            return
+        if self._far is not None and f.speed < 0:
+            kind = EventKind.FRONT_AT_EDGE if self._far[0] == "edge" else EventKind.FRONT_AT_CLOSED_WALL
+            best = (t + (self._far[1] - x) / f.speed, kind)
         if f.regime == "A":
             g_val, g_slope, nxt = self._static_ahead(self._index(z), x)
             rate = laws.front_regime_A_rate(m, g_slope)
             if rate < 0:
                 r_minus = self._edge(z, 0, t)[4]
-                best = (t + r_minus / -rate, EventKind.FRONT_A_TO_B)
+                best = self._earlier(best, (t + r_minus / -rate, EventKind.FRONT_A_TO_B))
         else:
             nxt = self._static_ahead(self._index(z), x)[2] if f.regime == "B" else None
             if z.down.breaks:
@@ -983,9 +1126,10 @@ class Simulation:
                 h_pts.append((x, l, r))
                 r_pts.append((x, zero, zero))
 
-        a, below = None, None
+        a, below = (None if self._far is None else self._far[1]), None
         for z in self._zones:
-            add_static(self._static_between(a, z.lower.x(t), below, z.lower))
+            if z.lower.x(t) != a or a is None:
+                add_static(self._static_between(a, z.lower.x(t), below, z.lower))
             for x, hl, hr, rl, rr in self._zone_points(z, t):
                 h_pts.append((x, hl, hr))
                 r_pts.append((x, rl, rr))
@@ -995,12 +1139,17 @@ class Simulation:
         h_pts = _dedupe(h_pts)
         x, hl, _ = h_pts[-1]
         h_pts[-1] = (x, hl, hl)                 # nothing lies beyond the wall
+        if self._far is not None:
+            x, _, hr = h_pts[0]
+            h_pts[0] = (x, hr, hr)              # nor beyond the far boundary
         return PiecewiseLinear(_dedupe(r_pts)), PiecewiseLinear(h_pts)
 
     def _mass_now(self):
         zero = self.model.zero
         r, h = self.profiles()
         total = r + h
+        if self._far is not None:
+            return total.integral(self._far[1], zero)
         a = min(total.breakpoints[0], zero) if total.breakpoints else zero
         return total.integral(a, zero) - self._initial.constant_left * (zero - a)
 
@@ -1029,7 +1178,11 @@ class Simulation:
                     assert x_lo - tol(x) <= x <= x_hi + tol(x), f"break at {x} outside its zone [{x_lo}, {x_hi}]"
             x, h, h_x, R_x, r_lo = self._edge(z, 0, t)
             rtol = 10 * self._slack_r(h, t)
-            if z.lower.regime == "A":
+            if z.lower.kind == "edge":
+                assert r_lo >= -rtol and abs(h - self._far[2]) <= rtol, f"open edge with r = {r_lo}, h = {h}"
+            elif z.lower.kind == "closed":
+                assert abs(r_lo) <= rtol, f"r = {r_lo} at the closed wall"
+            elif z.lower.regime == "A":
                 assert r_lo >= -rtol, f"regime-A front with r- = {r_lo}"
             else:
                 assert abs(r_lo) <= rtol, f"r = {r_lo} at a regime-{z.lower.regime} front"
@@ -1048,8 +1201,11 @@ class Simulation:
         assert gap.min() >= -tol(h.max()), f"h below the initial pile by {gap.min()}"
         worst = max(h.slopes(), default=m.zero)
         assert worst <= m.theta_f + tol(m.theta_f), f"slope {worst} of h above theta_f"
-        assert not h.jumps or not self.exact, f"h jumps at {h.jumps}"
-        balance = self._mass_now() - self._mass0 - self.inflow_mass()
+        closed = self._far is not None and self._far[0] == "closed"
+        assert not h.jumps or not self.exact or closed, f"h jumps at {h.jumps}"
+        if self._far is not None:
+            assert all(x_lo >= self._far[1] for x_lo, _ in self.zones()), "a zone beyond the far boundary"
+        balance = self._mass_now() + self.outflow() - self._mass0 - self.inflow_mass()
         assert abs(balance) <= tol(self.inflow_mass()) * 10, f"mass balance off by {balance}"
         for e in self._queue.live():
             assert e[0] >= t - tol(t), f"live event {e[3]} at {e[0]} in the past (now {t})"
@@ -1085,4 +1241,9 @@ _HANDLERS = {
     EventKind.UPHILL_AT_FRONT: Simulation._on_uphill_at_front,
     EventKind.FRONT_AT_STATIC_BREAK: Simulation._on_front_at_static_break,
     EventKind.FRONT_A_TO_B: Simulation._on_front_A_to_B,
+    EventKind.FRONT_AT_EDGE: Simulation._on_front_at_far,
+    EventKind.FRONT_AT_CLOSED_WALL: Simulation._on_front_at_far,
+    EventKind.DOWNHILL_AT_EDGE: Simulation._on_downhill_at_far,
+    EventKind.DOWNHILL_AT_CLOSED_WALL: Simulation._on_downhill_at_far,
+    EventKind.STEADY_STATE: Simulation._on_steady_state,
 }

@@ -35,6 +35,11 @@ class EventKind(str, enum.Enum):
     UPHILL_AT_FRONT = "uphill_at_front"
     FRONT_AT_STATIC_BREAK = "front_at_static_break"
     FRONT_A_TO_B = "front_A_to_B"
+    FRONT_AT_EDGE = "front_at_edge"
+    FRONT_AT_CLOSED_WALL = "front_at_closed_wall"
+    DOWNHILL_AT_EDGE = "downhill_at_edge"
+    DOWNHILL_AT_CLOSED_WALL = "downhill_at_closed_wall"
+    STEADY_STATE = "steady_state"
 
     @property
     def rank(self) -> int:

@@ -39,7 +39,7 @@ def ready(sim) -> bool:
     Runtime complexity: O(1) for the common failures, O(n) queue check on success.
     """
     zones = sim._zones
-    if len(zones) != 1:
+    if len(zones) != 1 or sim._far is not None:
         return False
     z = zones[0]
     f = z.lower

@@ -65,7 +65,7 @@ def to_json(sim) -> str:
     if sim._in_fast:
         sim._leave_fast()
     zones = sim._zones
-    owners = {id(sim._inflow_owner): ["inflow"], id(sim._wall): ["wall"]}
+    owners = {id(sim._inflow_owner): ["inflow"], id(sim._wall): ["wall"], id(sim._steady_owner): ["steady"]}
     for i, z in enumerate(zones):
         owners[id(z)] = ["zone", i, "interior"]
         owners[id(z.lower)] = ["zone", i, "lower"]
@@ -86,6 +86,11 @@ def to_json(sim) -> str:
                     "constant": _num(sim._initial.constant_left)},
         "static": {"xs": [_num(x) for x in g.xs], "left": [_num(x) for x in g.left],
                    "right": [_num(x) for x in g.right], "floor": _num(g.floor)},
+        "far": None if sim._far is None else {"kind": sim._far[0], "at": _num(sim._far[1]),
+                                              "height": _num(sim._far[2])},
+        "outflow": {"done": _num(sim._outflow_done), "r": _num(sim._outflow_r),
+                    "since": None if sim._outflow_t0 is None else _num(sim._outflow_t0)},
+        "steady": sim._steady,
         "time": _num(sim.time),
         "count": sim._count,
         "mass0": _num(sim._mass0),
@@ -169,7 +174,7 @@ def _read_boundary(rd, obj, field, kinds):
     if kind not in kinds:
         raise ValueError(f"checkpoint field {field}.kind must be one of {kinds} (got {kind!r})")
     regime = _get(obj, "regime", f"{field}.regime")
-    allowed = ("A", "B", "R") if kind == "front" else ("A", "B")
+    allowed = {"front": ("A", "B", "R"), "tail": ("A", "B")}.get(kind, (None,))
     if regime not in allowed:
         raise ValueError(f"checkpoint field {field}.regime must be one of {allowed} (got {regime!r})")
     b = Boundary(kind, regime, rd.num(_get(obj, "x0", f"{field}.x0"), f"{field}.x0"),
@@ -225,19 +230,31 @@ def from_json(cls, text: str):
         raise ValueError("checkpoint field static.xs must be strictly ascending")
     static = StaticProfile(zip(cols["xs"], cols["left"], cols["right"]),
                            rd.num(_get(st, "floor", "static.floor"), "static.floor"))
+    far = _get(data, "far", "far")
+    if far is not None:
+        kind = _get(far, "kind", "far.kind", str)
+        if kind not in ("edge", "closed"):
+            raise ValueError(f"checkpoint field far.kind must be 'edge' or 'closed' (got {kind!r})")
+        far = (kind, rd.num(_get(far, "at", "far.at"), "far.at"), rd.num(_get(far, "height", "far.height"), "far.height"))
+    outflow = _get(data, "outflow", "outflow", dict)
     count = _get(data, "count", "count", int)
     if count < 0:
         raise ValueError(f"checkpoint field count must be >= 0 (got {count})")
     sim._restore(model, inflow=inflow, initial=initial, static=static,
                  time=rd.num(_get(data, "time", "time"), "time"), count=count,
                  mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
-                 check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
+                 check=bool(options.get("check", False)), fast=bool(options.get("fast", True)), far=far)
+    sim._outflow_done = rd.num(_get(outflow, "done", "outflow.done"), "outflow.done")
+    sim._outflow_r = rd.num(_get(outflow, "r", "outflow.r"), "outflow.r")
+    sim._outflow_t0 = rd.opt(_get(outflow, "since", "outflow.since"), "outflow.since")
+    sim._steady = bool(_get(data, "steady", "steady", bool))
     zones = []
     for i, zd in enumerate(_get(data, "zones", "zones", list)):
         f = f"zones[{i}]"
         up = _read_family(rd, _get(zd, "up", f"{f}.up", dict), f"{f}.up", "uphill", model.v_u)
         down = _read_family(rd, _get(zd, "down", f"{f}.down", dict), f"{f}.down", "downhill", -model.v)
-        lower = _read_boundary(rd, _get(zd, "lower", f"{f}.lower", dict), f"{f}.lower", ("front",))
+        lower = _read_boundary(rd, _get(zd, "lower", f"{f}.lower", dict), f"{f}.lower",
+                               ("front",) if far is None else ("front", far[0]))
         upper_d = _get(zd, "upper", f"{f}.upper")
         if upper_d == "wall":
             if i != len(data["zones"]) - 1:
@@ -283,6 +300,8 @@ def _owner(sim, ref, field):
         return sim._inflow_owner
     if ref == ["wall"]:
         return sim._wall
+    if ref == ["steady"]:
+        return sim._steady_owner
     if len(ref) == 3 and ref[0] == "zone" and isinstance(ref[1], int) and 0 <= ref[1] < len(sim._zones):
         z = sim._zones[ref[1]]
         role = {"interior": z, "lower": z.lower, "upper": z.upper}.get(ref[2])

@@ -43,6 +43,10 @@ __all__ = [
     "tail_regime_B_speed",
     "rolling_rate_on_downhill",
     "rolling_rate_on_uphill",
+    "open_edge_emitted_slope",
+    "closed_wall_height",
+    "closed_wall_emitted_slope",
+    "edge_flux",
 ]
 
 
@@ -228,6 +232,36 @@ def rolling_rate_on_downhill(model, h_x):
 def rolling_rate_on_uphill(model, R_x):
     """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f)`` (MODEL.md 2)."""
     return (model.v + model.v_u) * (R_x - model.k * model.theta_f)
+
+
+# --- Section 3.5: the far boundary at x = -L ----------------------------------------------------
+
+def open_edge_emitted_slope(model):
+    """An open edge keeps its static height fixed, so it emits the uphill slope theta_f (MODEL.md 3.5)."""
+    return model.theta_f
+
+
+def edge_flux(model, r):
+    """The flux of grains over an open edge: ``v r`` (MODEL.md 3.5)."""
+    return model.v * r
+
+
+def closed_wall_height(model, R):
+    """At a closed wall r = 0, so ``h = R / k`` there (MODEL.md 3.5)."""
+    return R / model.k
+
+
+def closed_wall_emitted_slope(model, R_x):
+    """Uphill slope a closed wall emits: ``h_x = theta_f - v (R_x - k theta_f) / (k v_u)`` (MODEL.md 3.5).
+
+    It keeps r = 0 at the wall, and holds while ``R_x >= k theta_f``; below that the zone detaches
+    from the wall as a retreating front.
+    """
+    if R_x < model.k_theta - _slack(model, model.k_theta):
+        raise UnsupportedRegimeError(law="closed wall (MODEL.md 3.5)",
+                                     detail=f"R_x = {R_x} < k theta_f = {model.k_theta}: the deposit would be "
+                                            f"steeper than theta_f")
+    return model.theta_f - model.v * (R_x - model.k_theta) / (model.k * model.v_u)
 
 
 def _slack(model, scale):

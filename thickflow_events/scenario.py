@@ -114,3 +114,45 @@ def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
     if merged[0][3]:
         raise ValueError("the inflow cannot jump at t = 0; start the schedule with the value after the jump")
     return PiecewiseLinear([(t, a, b) for t, a, b, _ in merged])
+
+
+def far_boundary(model, far, pile_pts):
+    """Check the far boundary; return None or ``(kind, x, edge_height)`` with kind 'edge' or 'closed'.
+
+    ``at`` must be < 0 and not right of any pile point; an open edge's height is the pile's height
+    there (giving another one is refused).
+
+    >>> from fractions import Fraction
+    >>> from thickflow_events import ThickFlow, OpenEdge
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> far_boundary(m, OpenEdge(at=-10), [(Fraction(0), Fraction(0), Fraction(0))])
+    ('edge', Fraction(-10, 1), Fraction(0, 1))
+    """
+    from .far import ClosedWall, OpenEdge
+    if far is None:
+        return None
+    if not isinstance(far, (OpenEdge, ClosedWall)):
+        raise TypeError(f"far must be OpenEdge(at=...), ClosedWall(at=...) or None (got {far!r})")
+    name = type(far).__name__
+    x = model.number(far.at, f"{name} at")
+    if not x < 0:
+        raise ValueError(f"{name} at must be < 0, left of the inflow wall (got {x}); e.g. {name}(at=-10)")
+    if pile_pts[0][0] < x:
+        raise ValueError(f"the pile starts at x = {pile_pts[0][0]}, beyond the far boundary at {x}; "
+                         f"start it at or right of {x}")
+    first_x, first_h = pile_pts[0][0], pile_pts[0][1]
+    height = first_h
+    for (xa, ha, _), (xb, hb, _) in zip(pile_pts, pile_pts[1:]):
+        if xa <= x <= xb:
+            height = ha + (hb - ha) * (x - xa) / (xb - xa)
+            break
+    if x < first_x:
+        height = first_h
+    if isinstance(far, ClosedWall):
+        return ("closed", x, height)
+    if far.height is not None:
+        given = model.number(far.height, "OpenEdge height")
+        if given != height:
+            raise ValueError(f"OpenEdge height = {given} differs from the pile's height {height} at x = {x}; "
+                             f"leave height out, or give a pile with that height there")
+    return ("edge", x, height)
