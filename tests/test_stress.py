@@ -14,7 +14,7 @@ from hypothesis import given, settings, strategies as st
 
 import thickflow_events as tfe
 
-from scenarios import random_inflow, random_model_args, random_pile
+from scenarios import random_inflow, random_model_args, random_pile, rational
 
 EVENTS = 60
 
@@ -48,11 +48,16 @@ def outcome(seed):
     model = tfe.ThickFlow(v, v_u, theta_f)
     pile = random_pile(rng, theta_f) if rng.random() < 0.7 else None
     inflow = random_inflow(rng)
+    far = None
+    if rng.random() < 0.3:
+        start = -pile[0][0] if pile else 0
+        at = -(start + rational(rng, 1, 10))
+        far = tfe.ClosedWall(at=at) if rng.random() < 0.5 else tfe.OpenEdge(at=at)
     valid = rng.random() < 0.85
     if not valid:
         pile, inflow, _ = spoil(rng, pile, inflow, theta_f)
     try:
-        sim = tfe.Simulation(model, inflow=inflow, pile=pile, check=True)
+        sim = tfe.Simulation(model, inflow=inflow, pile=pile, far=far, check=True)
     except (ValueError, TypeError):
         if valid:
             raise

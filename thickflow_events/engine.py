@@ -780,6 +780,11 @@ class Simulation:
         z = owner
         m = self.model
         x = z.split_at
+        if isinstance(x, tuple):
+            raise UnsupportedRegimeError(
+                law="detachment (MODEL.md 3.4, 3.5)", x=x[1],
+                detail="a break crosses a step of h reflected by the closed wall and r would drop below "
+                       "0 at once; the laws cover a zero of r that is reached continuously")
         upper_up = z.up.split(z.up.q_of(x, t), t, self._ended_breaks)
         upper_down = z.down.split(z.down.q_of(x, t), t, self._ended_breaks)
         old_upper = z.upper
@@ -1023,13 +1028,18 @@ class Simulation:
                     hit = tc + r / -rate
                     if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
                         if best is None or hit < best[0]:
-                            best = (hit, q, down)
+                            best = (hit, q, down, None)
                         break
                 if not crossing or (best is not None and stop >= best[0]):
                     break
                 r += rate * (stop - tc) + m.k * h_jump[i - 1]
                 tc = stop
                 i -= 1
+                if r < -self._slack_r(r, tc):
+                    # crossing a step of h drops r below 0 at once: not a law's case
+                    if best is None or tc < best[0]:
+                        best = (tc, q, down, "step")
+                    break
         # uphill breaks: r is continuous there; R_x from the downhill segment it is in
         for i, (q, x) in enumerate(zip(uq, ux)):
             j = down.index_right(down.q_of(x, t))
@@ -1045,17 +1055,22 @@ class Simulation:
                     hit = tc + r / -rate
                     if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
                         if best is None or hit < best[0]:
-                            best = (hit, q, up)
+                            best = (hit, q, up, None)
                         break
                 if not crossing or (best is not None and stop >= best[0]):
                     break
                 r += rate * (stop - tc) + R_jump[j]
                 tc = stop
                 j += 1
+                if r < -self._slack_r(r, tc):
+                    if best is None or tc < best[0]:
+                        best = (tc, q, up, "step")
+                    break
         if best is None:
             return None
-        hit, q, fam = best
-        return hit, fam.x_of(q, hit)
+        hit, q, fam, how = best
+        x = fam.x_of(q, hit)
+        return hit, (x if how is None else ("step", x))
 
     # --- events -----------------------------------------------------------------------------------
 

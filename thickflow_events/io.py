@@ -96,8 +96,7 @@ def to_json(sim) -> str:
         "mass0": _num(sim._mass0),
         "options": {"check": sim._check_each, "fast": sim._fast_option},
         "zones": [{"up": _family(z.up), "down": _family(z.down), "lower": _boundary(z.lower),
-                   "upper": "wall" if z.upper is sim._wall else _boundary(z.upper),
-                   "split_at": None if z.split_at is None else _num(z.split_at)} for z in zones],
+                   "upper": "wall" if z.upper is sim._wall else _boundary(z.upper)} for z in zones],
         "queue": queue,
     }
     return json.dumps(data)
@@ -265,7 +264,6 @@ def from_json(cls, text: str):
             if upper.trail is None:
                 raise ValueError(f"checkpoint field {f}.upper.trail is missing for a tail")
         z = Zone(up, down, lower, upper)
-        z.split_at = rd.opt(_get(zd, "split_at", f"{f}.split_at"), f"{f}.split_at")
         if upper is sim._wall:
             sim._wall_zone = z
         zones.append(z)
