@@ -205,3 +205,16 @@ def test_long_run_table_shows_both_ends_and_stays_quiet_off_a_terminal(capsys):
     code, out, err = run(capsys, "run", "--float", "--events", "5000")
     assert code == 0 and "... 4960 more events ..." in out and "5000 events;" in out
     assert err == ""
+
+
+def test_run_on_a_table_with_an_open_edge(capsys):
+    """--far=edge:-10 runs to the steady state and reports the outflow."""
+    code, out, _ = run(capsys, "run", "--far=edge:-10", "--events", "11")
+    assert code == 0 and "steady_state" in out and "spilled over the edge: 168/25" in out
+
+
+def test_bad_far_flag_exits_2(capsys):
+    """A far boundary that is neither edge:... nor wall:... exits with code 2 naming it."""
+    with pytest.raises(SystemExit) as info:
+        main(["run", "--far=door:-3"])
+    assert info.value.code == 2 and "far" in capsys.readouterr().err

@@ -32,6 +32,7 @@ from fractions import Fraction
 from . import analytic
 from .engine import EventKind, Simulation
 from .errors import UnsupportedRegimeError
+from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
 
 __all__ = ["main"]
@@ -107,6 +108,18 @@ def _pairs(text: str):
     return out
 
 
+def _far(text: str):
+    """Parse 'edge:-10' or 'wall:-5' into an OpenEdge or a ClosedWall.
+
+    >>> _far("wall:-5")
+    ClosedWall(at=Fraction(-5, 1))
+    """
+    kind, sep, at = text.partition(":")
+    if not sep or kind not in ("edge", "wall"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a far boundary; write edge:-10 or wall:-5")
+    return (OpenEdge if kind == "edge" else ClosedWall)(at=_number(at))
+
+
 def _show(value) -> str:
     if value is None:
         return "-"
@@ -131,6 +144,8 @@ def _parser() -> argparse.ArgumentParser:
                                                    "e.g. 0:1,20:1,20:0 to stop at t = 20")
     run.add_argument("--pile", type=_pairs, help="initial static pile x:h,...,0:h (x ascending, ending at 0); "
                                                  "write --pile=-4:0,0:2 (with =) since it starts with a minus")
+    run.add_argument("--far", type=_far, help="far boundary: edge:-L (an open edge) or wall:-L (a closed cell); "
+                                              "write --far=edge:-10")
     run.add_argument("--checkpoint", metavar="FILE", help="write a checkpoint to FILE (atomically) every --every events")
     run.add_argument("--every", type=_positive_int, default=100000, help="events between checkpoints (default 100000)")
     run.add_argument("--resume", metavar="FILE", help="resume from a checkpoint; --events/--periods count from there")
@@ -281,7 +296,7 @@ def _write_atomically(path, text):
 
 def _build(args):
     """The simulation the flags ask for: resumed from a checkpoint, or new."""
-    given = [f"--{n}" for n in ("v", "vu", "theta", "r0", "inflow", "pile") if getattr(args, n) is not None]
+    given = [f"--{n}" for n in ("v", "vu", "theta", "r0", "inflow", "pile", "far") if getattr(args, n) is not None]
     if args.resume:
         if given:
             raise ValueError(f"{', '.join(given)} cannot be combined with --resume: the checkpoint holds them")
@@ -292,7 +307,7 @@ def _build(args):
     model = ThickFlow(PAPER["v"] if args.v is None else args.v, PAPER["vu"] if args.vu is None else args.vu,
                       PAPER["theta"] if args.theta is None else args.theta, exact=args.exact)
     flow = dict(inflow=args.inflow) if args.inflow is not None else dict(r0=PAPER["r0"] if args.r0 is None else args.r0)
-    return Simulation(model, pile=args.pile, **flow)
+    return Simulation(model, pile=args.pile, far=args.far, **flow)
 
 
 class _Record:
@@ -309,7 +324,8 @@ class _Record:
         self.slope_equal = 0
         self.worst = None
         self.oracle = None
-        if not sim._inflow.breakpoints and not sim._initial.breakpoints and sim._initial.constant_left == 0:
+        if (not sim._inflow.breakpoints and not sim._initial.breakpoints and sim._initial.constant_left == 0
+                and sim._far is None):
             self.oracle = analytic.PouringSolution.from_model(sim.model, sim.r0())
         self.last_stall = None
         self.width_range = None
@@ -396,6 +412,8 @@ def _summary(model, sim, rec):
         "layer_widths": rec.widths,
         "layer_width_range": list(rec.width_range) if rec.width_range else None,
         "stall_positions": rec.first_stalls + list(rec.stalls),
+        "outflow": sim.outflow() if sim._far is not None and sim._far[0] == "edge" else None,
+        "outflow_rate": sim.outflow_rate(),
     }
     if rec.oracle is not None:
         out["lambda_formula"] = rec.oracle.layer_width
@@ -441,6 +459,8 @@ def _render_table(model, rec, summary) -> str:
     out.write("\nsummary\n")
     out.write(f"  {s['events']} events; time {_show(s['time'])}, front at x = {_show(s['front'])}, "
               f"mass {_show(s['mass'])}\n")
+    if s.get("outflow") is not None:
+        out.write(f"  spilled over the edge: {_show(s['outflow'])}, now at the rate {_show(s['outflow_rate'])}\n")
     if s["layer_width_range"]:
         lo, hi = s["layer_width_range"]
         width = _show(lo) if lo == hi else f"from {_show(lo)} to {_show(hi)}"
@@ -448,7 +468,8 @@ def _render_table(model, rec, summary) -> str:
         out.write(f"  layer width lambda (spacing of the stalls): {width}{formula}\n")
     stalls = s["stall_positions"]
     more = ", ..." if rec.count > len(rows) and len(stalls) >= 2 * KEEP else ""
-    out.write(f"  stall positions x_m: {', '.join(_show(x) for x in stalls[:KEEP])}{more}\n")
+    if stalls:
+        out.write(f"  stall positions x_m: {', '.join(_show(x) for x in stalls[:KEEP])}{more}\n")
     if "slopes" in s:
         out.write(f"  slope at the wall after each uphill arrival, against eq. (12): "
                   f"{s['slopes_equal']} of {s['slopes_checked']} equal\n")
