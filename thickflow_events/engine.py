@@ -184,6 +184,7 @@ class Simulation:
             if not self._in_fast:
                 self._in_fast = True
                 self._queue = EventQueue()           # the fast path keeps no queue
+                fastpath.enter(self)
             out = fastpath.step(self)
             if out is not None:
                 t, x, kind, emitted = out

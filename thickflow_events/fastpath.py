@@ -20,7 +20,7 @@ from .events import EventKind
 
 _UP, _DOWN = EventKind.UPHILL_AT_WALL, EventKind.DOWNHILL_AT_FRONT
 
-__all__ = ["ready", "next_event", "step"]
+__all__ = ["ready", "enter", "next_event", "step"]
 
 
 def ready(sim) -> bool:
@@ -72,6 +72,8 @@ def step(sim):
     slope that would make the front retreat).
     """
     m = sim.model
+    if not m.exact:
+        return _step_float(sim)
     z = sim._zones[0]
     f = z.lower
     up, down = z.up, z.down
@@ -101,6 +103,57 @@ def step(sim):
     if sigma != slope:
         q = x - up.speed * t
         up.segments.appendleft((sigma, b + (slope - sigma) * q))   # h continuous at the front
+        up.breaks.appendleft(q)
+    else:
+        sigma = None
+    return t, x, kind, sigma
+
+
+def enter(sim):
+    """Start the fast path. In float mode, keep theta_f - h_x and R_x - k theta_f of the newest
+    emissions as numbers of their own: late in a run they are tiny differences of nearly equal
+    slopes, and the deficit form of the laws keeps their precision."""
+    m = sim.model
+    z = sim._zones[0]
+    sim._fast_D = m.theta_f - z.up.segments[0][0]
+    sim._fast_E = z.down.segments[-1][0] - m.k_theta
+
+
+def _step_float(sim):
+    """The same two events in float mode, through the deficit form of the laws."""
+    m = sim.model
+    z = sim._zones[0]
+    f = z.lower
+    up, down = z.up, z.down
+    t, kind = next_event(sim)
+    if kind is _UP:
+        up.segments.pop()
+        up.breaks.pop()
+        E = laws.wall_emitted_excess(m, sim._fast_D, m.zero)
+        R_x = m.k_theta + E
+        if R_x == down.segments[0][0]:
+            return t, m.zero, kind, None
+        sim._fast_E = E
+        q = -down.speed * t
+        slope, b = down.segments[0]
+        down.segments.append((R_x, b + (slope - R_x) * q))
+        down.breaks.append(q)
+        return t, m.zero, kind, R_x
+    E = sim._fast_E
+    if not E > 0:
+        return None
+    x = f.x0 + f.speed * (t - f.t0)
+    down.segments.popleft()
+    down.breaks.popleft()
+    s = laws.front_regime_B_speed_from_excess(m, E, f.ahead)
+    f.x0, f.t0, f.speed = x, t, s
+    D = laws.front_emitted_deficit(m, s, f.ahead)
+    sigma = m.theta_f - D
+    slope, b = up.segments[0]
+    if sigma != slope:
+        sim._fast_D = D
+        q = x - up.speed * t
+        up.segments.appendleft((sigma, b + (slope - sigma) * q))
         up.breaks.appendleft(q)
     else:
         sigma = None

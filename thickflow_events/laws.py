@@ -47,6 +47,9 @@ __all__ = [
     "closed_wall_height",
     "closed_wall_emitted_slope",
     "edge_flux",
+    "front_emitted_deficit",
+    "wall_emitted_excess",
+    "front_regime_B_speed_from_excess",
 ]
 
 
@@ -232,6 +235,30 @@ def rolling_rate_on_downhill(model, h_x):
 def rolling_rate_on_uphill(model, R_x):
     """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f)`` (MODEL.md 2)."""
     return (model.v + model.v_u) * (R_x - model.k * model.theta_f)
+
+
+# --- The same laws in deficit form, for long float runs -------------------------------------------
+# Late in a run h_x -> theta_f and R_x -> k theta_f; the differences carry the physics. Written in
+# the differences, the laws above lose nothing to cancellation in floats (and are identical in
+# exact arithmetic).
+
+def front_emitted_deficit(model, s, g_slope):
+    """``theta_f - h_x`` for the slope an advancing front emits: ``-s (theta_f - g') / (v_u - s)`` (MODEL.md 3.2)."""
+    return -s * (model.theta_f - g_slope) / (model.v_u - s)
+
+
+def wall_emitted_excess(model, deficit, dr0_dt):
+    """``R_x - k theta_f`` at the wall, from the arriving ``theta_f - h_x``: ``(k v_u / v) deficit + r0'/v`` (MODEL.md 3.1)."""
+    E = model.wall_gain * deficit
+    return E + dr0_dt / model.v if dr0_dt else E
+
+
+def front_regime_B_speed_from_excess(model, excess, g_slope):
+    """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (MODEL.md 3.2)."""
+    if not excess > 0:
+        raise UnsupportedRegimeError(law="advancing front, regime B (MODEL.md 3.2)",
+                                     detail=f"R_x - k theta_f = {excess} <= 0")
+    return -model.v * excess / (excess + model.k * (model.theta_f - g_slope))
 
 
 # --- Section 3.5: the far boundary at x = -L ----------------------------------------------------
