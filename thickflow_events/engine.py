@@ -655,6 +655,7 @@ class Simulation:
                 front.zone = z
                 z.lower = front
                 self._queue.invalidate(b)
+                self._close_boundary_path(b, t)
                 return self._front_set(z, t)
             slope = laws.closed_wall_emitted_slope(m, R_x)
             h = laws.closed_wall_height(m, R)
@@ -831,7 +832,7 @@ class Simulation:
             if b is self._wall:
                 b.zone = None
                 self._wall_zone = None
-            elif b.kind in ("front", "tail"):
+            else:
                 self._close_boundary_path(b, t)
         if zi < len(self._zones):
             self._schedule_lower(self._zones[zi], t)

@@ -55,6 +55,8 @@ _STYLE = {
     "front": {"color": "black", "linestyle": "-", "linewidth": 2.0},
     "tail": {"color": "black", "linestyle": "-.", "linewidth": 2.0},
     "wall": {"color": "0.4", "linestyle": "-", "linewidth": 3.0},
+    "edge": {"color": "tab:brown", "linestyle": ":", "linewidth": 3.0},
+    "closed": {"color": "0.2", "linestyle": "-", "linewidth": 3.0},
 }
 _LABEL = {
     "uphill": "uphill break, speed +v_u (breaks of r and h)",
@@ -62,6 +64,8 @@ _LABEL = {
     "front": "front",
     "tail": "tail",
     "wall": "inflow wall",
+    "edge": "open edge (grains spill)",
+    "closed": "closed wall",
 }
 
 
@@ -627,6 +631,8 @@ def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
     lows = [f.breakpoints[0] for _, r, h in snaps for f in (r, h) if f.breakpoints]
     x_lo = min(lows + [zero])
     a = x_lo - ((zero - x_lo) / 10 if x_lo < zero else 1)
+    if sim._far is not None:
+        a = sim._far[1]                        # nothing lies beyond the far boundary
     if axes is None:
         fig = Figure(figsize=figsize, layout="constrained")
         ax_h, ax_r = fig.subplots(2, 1, sharex=True)
