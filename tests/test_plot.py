@@ -62,21 +62,20 @@ def test_polyline_is_exact_and_keeps_both_sides_of_a_jump():
         plot.polyline(f, 0, 0)
 
 
-def test_break_paths_rebuilt_from_history_equal_the_engines():
-    """The history-based rebuild and the engine's break_paths/boundary_paths (when it has them) agree."""
+def test_break_and_boundary_paths_follow_the_closed_forms():
+    """The break paths start and end at the paper's events; the front's path lies on eq. (6)."""
     sim = tfe.Simulation(MODEL, r0=R0, history=True)
     sim.run_until(Fraction(200))
-    rebuilt = sorted(plot._break_paths_from_history(sim), key=lambda p: (p.t0, p.x0, p.family))
-    fields = lambda p: (p.family, p.t0, p.x0, p.t1, p.x1, p.absorbed)  # noqa: E731
-    assert [fields(p) for p in plot.break_paths(sim)] == [fields(p) for p in rebuilt]
-    up = [p for p in rebuilt if p.family == "uphill"]
+    paths = plot.break_paths(sim)
+    up = [p for p in paths if p.family == "uphill"]
     for m, p in enumerate(up, start=1):
         assert (p.t0, p.x0) == (SOL.event_time(2 * m - 1), SOL.event_x(2 * m - 1))
         if p.absorbed:
             assert (p.t1, p.x1) == (SOL.event_time(2 * m), 0)
-    assert rebuilt[-1].absorbed is False and rebuilt[-1].t1 == 200
-    rebuilt_b = sorted(plot._boundary_paths_from_history(sim), key=lambda b: (b.kind, b.points[0]))
-    assert [(b.kind, b.points) for b in plot.boundary_paths(sim)] == [(b.kind, b.points) for b in rebuilt_b]
+    down = [p for p in paths if p.family == "downhill"]
+    for m, p in enumerate(down, start=1):
+        assert (p.t0, p.x0) == (SOL.event_time(2 * m), 0)
+    assert paths[-1].absorbed is False and paths[-1].t1 == 200
     front = [b for b in plot.boundary_paths(sim) if b.kind == "front"]
     assert len(front) == 1
     pts = front[0].points

@@ -31,7 +31,6 @@ their labels.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
@@ -107,26 +106,6 @@ def polyline(f, a, b):
     return xs, ys
 
 
-@dataclass(frozen=True, slots=True)
-class _BreakPath:
-    """Fallback record with the fields of the engine's ``BreakPath``."""
-
-    family: str
-    t0: Any
-    x0: Any
-    t1: Any
-    x1: Any
-    absorbed: bool
-
-
-@dataclass(frozen=True, slots=True)
-class _BoundaryPath:
-    """Fallback record with the fields of the engine's ``BoundaryPath``."""
-
-    kind: str
-    points: tuple
-
-
 def _need_history(sim, what):
     if getattr(sim, "history", None) is None:
         raise ValueError(f"{what} need the run's history: build the simulation with "
@@ -138,10 +117,7 @@ def break_paths(sim) -> list:
     ('uphill' or 'downhill'), ``t0, x0, t1, x1`` (exact end points) and ``absorbed``.
 
     Needs ``history=True``. Breaks still in flight end at ``sim.time`` with ``absorbed=False``.
-    If the engine does not provide ``break_paths`` the paths are rebuilt from ``sim.history`` for
-    the pouring problem: a front event that emits starts an uphill break, a wall event that emits
-    starts a downhill one; breaks of each family reach their boundary first in, first out. The
-    result is sorted by (t0, x0, family).
+    The result is sorted by (t0, x0, family).
 
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
@@ -151,43 +127,14 @@ def break_paths(sim) -> list:
     [('uphill', Fraction(26, 3), Fraction(-13, 5), Fraction(10, 1), Fraction(-19, 15), False)]
     """
     _need_history(sim, "break paths")
-    engine = getattr(sim, "break_paths", None)
-    if engine is not None:
-        paths = list(engine())
-    else:
-        paths = _break_paths_from_history(sim)
-    return sorted(paths, key=lambda p: (p.t0, p.x0, p.family))
-
-
-def _break_paths_from_history(sim):
-    m = sim.model
-    up, down, paths = deque(), deque(), []
-    for ev in sim.history:
-        if ev.kind is EventKind.UPHILL_AT_WALL:
-            if up:
-                t0, x0 = up.popleft()
-                paths.append(_BreakPath("uphill", t0, x0, ev.time, ev.x, True))
-            if ev.emitted is not None:
-                down.append((ev.time, ev.x))
-        else:
-            if ev.kind is EventKind.DOWNHILL_AT_FRONT and down:
-                t0, x0 = down.popleft()
-                paths.append(_BreakPath("downhill", t0, x0, ev.time, ev.x, True))
-            if ev.emitted is not None:
-                up.append((ev.time, ev.x))
-    t = sim.time
-    paths += [_BreakPath("uphill", t0, x0, t, x0 + m.v_u * (t - t0), False) for t0, x0 in up]
-    paths += [_BreakPath("downhill", t0, x0, t, x0 - m.v * (t - t0), False) for t0, x0 in down]
-    return paths
+    return sorted(sim.break_paths(), key=lambda p: (p.t0, p.x0, p.family))
 
 
 def boundary_paths(sim) -> list:
     """The paths of the zones' boundaries so far: ``sim.boundary_paths()``, records with ``kind``
     ('front', 'tail' or 'wall') and ``points``, the exact ``(t, x)`` vertices of a polyline.
 
-    Needs ``history=True``. If the engine does not provide ``boundary_paths`` they are rebuilt
-    from ``sim.history`` for the pouring problem: the front from (0, 0) through every front event
-    to now, and the wall at x = 0. The result is sorted by (kind, first vertex).
+    Needs ``history=True``. The result is sorted by (kind, first vertex).
 
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
@@ -197,21 +144,7 @@ def boundary_paths(sim) -> list:
     [('front', [('0', '0'), ('26/3', '-13/5'), ('10', '-319/115')]), ('wall', [('0', '0'), ('10', '0')])]
     """
     _need_history(sim, "boundary paths")
-    engine = getattr(sim, "boundary_paths", None)
-    paths = list(engine()) if engine is not None else _boundary_paths_from_history(sim)
-    return sorted(paths, key=lambda b: (b.kind, b.points[0]))
-
-
-def _boundary_paths_from_history(sim):
-    zero = sim.model.zero
-    front = [(zero, zero)]
-    for ev in sim.history:
-        if ev.kind is not EventKind.UPHILL_AT_WALL and (ev.time, ev.x) != front[-1]:
-            front.append((ev.time, ev.x))
-    if sim.time != front[-1][0]:
-        front.append((sim.time, sim.front))
-    wall = ((zero, zero), (sim.time, zero)) if sim.time != zero else ((zero, zero),)
-    return [_BoundaryPath("front", tuple(front)), _BoundaryPath("wall", wall)]
+    return sorted(sim.boundary_paths(), key=lambda b: (b.kind, b.points[0]))
 
 
 @dataclass(frozen=True, slots=True)
