@@ -93,3 +93,9 @@ def test_seeded_stress(request):
 def test_hypothesis_stress(seed):
     """Hypothesis-drawn seeds: the same three outcomes, and nothing else."""
     assert outcome(seed) in ("ok", "unsupported", "invalid")
+
+
+@pytest.mark.parametrize("seed", [10757])
+def test_seeds_that_once_broke_the_engine(seed):
+    """Seeds that found bugs stay in the suite (10757: a zero-width break merged at a closed wall)."""
+    assert outcome(seed) in ("ok", "unsupported", "invalid")

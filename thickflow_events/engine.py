@@ -484,7 +484,7 @@ class Simulation:
             return None
         h = self._h(z, m.zero, t, -1)
         value = laws.wall_invariant(m, self._inflow.right(t), h, t)
-        if down.emit_upper(down.q_of(m.zero, t), R_x, value, t, m.zero) and len(down.breaks) == 1:
+        if down.emit_upper(down.q_of(m.zero, t), R_x, value, t, m.zero) and len(down.breaks) <= 1:
             self._schedule_lower(z, t)
         return R_x
 
@@ -577,7 +577,7 @@ class Simulation:
             up = z.up
             if abs(sigma - up.slope(0)) > self._slope_slack(sigma) and up.emit_lower(up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
                 emitted = sigma
-                if len(up.breaks) == 1:
+                if len(up.breaks) <= 1:
                     self._schedule_upper(z, t)
         self._reschedule(z, lower=True)
         return emitted
@@ -662,7 +662,7 @@ class Simulation:
         emitted = None
         if up.emit_lower(up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x):
             emitted = slope
-            if len(up.breaks) == 1:
+            if len(up.breaks) <= 1:
                 self._schedule_upper(z, t)
         self._reschedule(z, lower=True)
         return emitted
@@ -1012,67 +1012,58 @@ class Simulation:
                 out = when if out is None or when < out else out
             return out
 
-        # downhill breaks: r on both sides of the break, lower side first; h_x from the uphill
-        # segment it is in, changing each time it crosses an uphill break below it
+        # downhill breaks: r on both sides, the lower counts; h_x from the uphill segment the break
+        # is in, changing each time it crosses an uphill break below it (r jumps by k [h] there)
         for j, (q, x) in enumerate(zip(dq, dx)):
-            rl = self._R(z, x, t, j) - m.k * self._h(z, x, t, up.index_left(up.q_of(x, t)))
-            rr = self._R(z, x, t, j + 1) - m.k * self._h(z, x, t, up.index_left(up.q_of(x, t)))
-            r = min(rl, rr)
-            end = leave(x, down.speed)
             i = up.index_left(up.q_of(x, t))               # segment it is in (entering from above)
-            tc = t
-            while True:
-                rate = laws.rolling_rate_on_downhill(m, up.slope(i))
-                nxt = t + (x - ux[i - 1]) / gap if i > 0 else None
-                crossing = nxt is not None and (end is None or nxt < end)
-                stop = nxt if crossing else end
-                if rate < 0:
-                    hit = tc + r / -rate
-                    if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
-                        if best is None or hit < best[0]:
-                            best = (hit, q, down, None)
-                        break
-                if not crossing or (best is not None and stop >= best[0]):
-                    break
-                r += rate * (stop - tc) + m.k * h_jump[i - 1]
-                tc = stop
-                i -= 1
-                if r < -self._slack_r(r, tc):
-                    # crossing a step of h drops r below 0 at once: not a law's case
-                    if best is None or tc < best[0]:
-                        best = (tc, q, down, "step")
-                    break
-        # uphill breaks: r is continuous there; R_x from the downhill segment it is in
+            h = self._h(z, x, t, i)
+            r = min(self._R(z, x, t, j), self._R(z, x, t, j + 1)) - m.k * h
+            pieces = ((laws.rolling_rate_on_downhill(m, up.slope(n)),
+                       t + (x - ux[n - 1]) / gap if n > 0 else None,
+                       m.k * h_jump[n - 1] if n > 0 else None) for n in range(i, -1, -1))
+            found = self._zero_along(t, r, pieces, leave(x, down.speed), best and best[0])
+            if found is not None:
+                best = (found[0], q, down, found[1])
+        # uphill breaks: R_x from the downhill segment the break is in, changing each time it
+        # crosses a downhill break above it (r jumps by [R] there)
         for i, (q, x) in enumerate(zip(uq, ux)):
             j = down.index_right(down.q_of(x, t))
             r = self._R(z, x, t, j) - m.k * self._h(z, x, t, i)
-            end = leave(x, up.speed)
-            tc = t
-            while True:
-                rate = laws.rolling_rate_on_uphill(m, down.slope(j))
-                nxt = t + (dx[j] - x) / gap if j < len(dx) else None
-                crossing = nxt is not None and (end is None or nxt < end)
-                stop = nxt if crossing else end
-                if rate < 0:
-                    hit = tc + r / -rate
-                    if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
-                        if best is None or hit < best[0]:
-                            best = (hit, q, up, None)
-                        break
-                if not crossing or (best is not None and stop >= best[0]):
-                    break
-                r += rate * (stop - tc) + R_jump[j]
-                tc = stop
-                j += 1
-                if r < -self._slack_r(r, tc):
-                    if best is None or tc < best[0]:
-                        best = (tc, q, up, "step")
-                    break
+            pieces = ((laws.rolling_rate_on_uphill(m, down.slope(n)),
+                       t + (dx[n] - x) / gap if n < len(dx) else None,
+                       R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
+            found = self._zero_along(t, r, pieces, leave(x, up.speed), best and best[0])
+            if found is not None:
+                best = (found[0], q, up, found[1])
         if best is None:
             return None
         hit, q, fam, how = best
         x = fam.x_of(q, hit)
         return hit, (x if how is None else ("step", x))
+
+    def _zero_along(self, t, r, pieces, end, bound):
+        """Follow r along one break from time t; return (time, how) of its first zero, or None.
+
+        ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
+        crossing (None: none before the break leaves) and the jump of r there. ``end`` is when the
+        break meets an edge of its zone (a zero then does not count); ``bound`` is the earliest zero
+        already found elsewhere. ``how`` is None, or "step" when a crossing drops r below 0 at once.
+        """
+        tc = t
+        for rate, nxt, jump in pieces:
+            crossing = nxt is not None and (end is None or nxt < end)
+            stop = nxt if crossing else end
+            if rate < 0:
+                hit = tc + r / -rate
+                if (stop is None or hit <= stop) and (end is None or hit < end - self._slack(end)):
+                    return None if bound is not None and hit >= bound else (hit, None)
+            if not crossing or (bound is not None and stop >= bound):
+                return None
+            r += rate * (stop - tc) + jump
+            tc = stop
+            if r < -self._slack_r(r, tc):          # crossing a step of h: not a law's case
+                return None if bound is not None and tc >= bound else (tc, "step")
+        return None
 
     # --- events -----------------------------------------------------------------------------------
 

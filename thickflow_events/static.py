@@ -38,18 +38,13 @@ class StaticProfile:
         self.right = [p[2] for p in pts]
         self.floor = floor if floor is not None else self.left[0]
 
-    @classmethod
-    def from_function(cls, f: PiecewiseLinear, zero):
-        pts = list(f.points) or [(zero, f.constant_left, f.constant_left)]
-        return cls(pts, f.constant_left)
-
-    def copy(self) -> "StaticProfile":
-        return StaticProfile(zip(self.xs, self.left, self.right), self.floor)
-
     def value_left(self, x):
         """The surface height just left of x. O(log n)."""
+        return self._on_piece(bisect_left(self.xs, x), x)
+
+    def _on_piece(self, i, x):
+        """Height at x on the piece between xs[i-1] and xs[i] (the flat floor or the last value outside)."""
         xs = self.xs
-        i = bisect_left(xs, x)
         if i == 0:
             return self.floor
         if i == len(xs):
@@ -79,7 +74,7 @@ class StaticProfile:
         """
         if a == b:
             return
-        outer_a, outer_b = self.value_left(a), self._value_right(b)
+        outer_a, outer_b = self.value_left(a), self.value_right(b)
         lo = bisect_left(self.xs, a)
         hi = bisect_right(self.xs, b)
         self.xs[lo:hi] = [a, b]
@@ -88,27 +83,16 @@ class StaticProfile:
 
     def value_right(self, x):
         """The surface height just right of x. O(log n)."""
-        return self._value_right(x)
-
-    def _value_right(self, x):
-        xs = self.xs
-        i = bisect_right(xs, x)
-        if i == 0:
-            return self.floor
-        if i == len(xs):
-            return self.right[-1]
-        x0, x1 = xs[i - 1], xs[i]
-        y0, y1 = self.right[i - 1], self.left[i]
-        return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        return self._on_piece(bisect_right(self.xs, x), x)
 
     def points(self, a, b) -> list:
         """The surface on [a, b] as ``(x, left, right)`` points, ends included. O(n)."""
         lo = bisect_right(self.xs, a)
         hi = bisect_left(self.xs, b)
-        pts = [(a, self.value_left(a), self._value_right(a))]
+        pts = [(a, self.value_left(a), self.value_right(a))]
         pts += [(self.xs[i], self.left[i], self.right[i]) for i in range(lo, hi)]
         if b != a:
-            pts.append((b, self.value_left(b), self._value_right(b)))
+            pts.append((b, self.value_left(b), self.value_right(b)))
         return pts
 
     def function(self) -> PiecewiseLinear:

@@ -109,11 +109,15 @@ class Family:
         self.segments.append((slope, value - slope * q))
 
     def emit_lower(self, q, slope, value, t, x) -> bool:
-        """A boundary at the lower end emits a segment starting at q. Returns True for a new break."""
+        """A boundary at the lower end emits a segment starting at q.
+
+        Returns True when the breaks changed: a new one, or one replaced or merged away because it
+        was emitted at this same coordinate (a zero-width segment).
+        """
         return self._emit(0, q, slope, value, t, x)
 
     def emit_upper(self, q, slope, value, t, x) -> bool:
-        """A boundary at the upper end emits a segment starting at q. Returns True for a new break."""
+        """A boundary at the upper end emits a segment starting at q (see ``emit_lower``)."""
         return self._emit(-1, q, slope, value, t, x)
 
     def _emit(self, end, q, slope, value, t, x) -> bool:
@@ -127,7 +131,7 @@ class Family:
             self._pop(end)
             if neighbour == seg:
                 self._close(end, t, x, absorbed=False)
-                return False
+                return True
             self._push(end, seg)
             return True
         if end == 0:
