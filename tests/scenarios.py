@@ -1,6 +1,5 @@
 """Random scenarios for the stress and grid tests: sub-critical piles and inflow schedules."""
 
-import random
 from fractions import Fraction
 
 

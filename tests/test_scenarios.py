@@ -3,7 +3,7 @@
 from fractions import Fraction as F
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given
 
 import thickflow_events as tfe
 from thickflow_events.engine import EventKind

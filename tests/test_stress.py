@@ -25,7 +25,7 @@ def spoil(rng, pile, inflow, theta_f):
     pile = list(pile or [(Fraction(-2), Fraction(0)), (Fraction(0), Fraction(0))])
     inflow = list(inflow)
     if what == "steep" and len(pile) >= 2:
-        (xa, ha), (xb, hb) = pile[-2], pile[-1]
+        (xa, ha), (xb, _) = pile[-2], pile[-1]
         pile[-1] = (xb, ha + 2 * theta_f * (xb - xa))
     elif what == "order" and len(pile) >= 2:
         pile[0], pile[1] = pile[1], pile[0]
