@@ -69,11 +69,11 @@ def step(sim):
     """Process the next event of the fast configuration; return (t, x, kind, emitted).
 
     Returns None, changing nothing, when the event would leave the configuration (a downhill
-    slope that would make the front retreat).
+    slope that would make the front retreat). In float mode the laws are used in their deficit
+    form (``enter`` says why); in exact arithmetic both forms give the same rationals.
     """
     m = sim.model
-    if not m.exact:
-        return _step_float(sim)
+    exact = m.exact
     z = sim._zones[0]
     f = z.lower
     up, down = z.up, z.down
@@ -81,31 +81,45 @@ def step(sim):
     if kind is _UP:
         up.segments.pop()
         up.breaks.pop()
-        h_x, b = up.segments[0]
-        R_x = laws.wall_emitted_slope(m, h_x, m.zero)     # r0 is constant from now on
+        if exact:                                        # r0 is constant from now on
+            R_x = laws.wall_emitted_slope(m, up.segments[0][0], m.zero)
+        else:
+            E = laws.wall_emitted_excess(m, sim._fast_D, m.zero)
+            R_x = m.k_theta + E
         if R_x == down.segments[0][0]:
             return t, m.zero, kind, None
+        if not exact:
+            sim._fast_E = E
         q = -down.speed * t                              # the wall's downhill coordinate now
         slope, b = down.segments[0]
         down.segments.append((R_x, b + (slope - R_x) * q))  # continuous at the wall
         down.breaks.append(q)
         return t, m.zero, kind, R_x
-    R_x = down.segments[1][0]
-    if not laws.front_regime_B_advances(m, R_x):
+    if exact:
+        R_x = down.segments[1][0]
+        if not laws.front_regime_B_advances(m, R_x):
+            return None
+    elif not sim._fast_E > 0:
         return None
     x = f.x0 + f.speed * (t - f.t0)
     down.segments.popleft()
     down.breaks.popleft()
-    s = laws.front_regime_B_speed(m, R_x, f.ahead)
-    f.x0, f.t0, f.speed = x, t, s
-    sigma = laws.front_emitted_slope(m, s, f.ahead)
-    slope, b = up.segments[0]
-    if sigma != slope:
-        q = x - up.speed * t
-        up.segments.appendleft((sigma, b + (slope - sigma) * q))   # h continuous at the front
-        up.breaks.appendleft(q)
+    if exact:
+        s = laws.front_regime_B_speed(m, R_x, f.ahead)
+        sigma = laws.front_emitted_slope(m, s, f.ahead)
     else:
-        sigma = None
+        s = laws.front_regime_B_speed_from_excess(m, sim._fast_E, f.ahead)
+        D = laws.front_emitted_deficit(m, s, f.ahead)
+        sigma = m.theta_f - D
+    f.x0, f.t0, f.speed = x, t, s
+    slope, b = up.segments[0]
+    if sigma == slope:
+        return t, x, kind, None
+    if not exact:
+        sim._fast_D = D
+    q = x - up.speed * t
+    up.segments.appendleft((sigma, b + (slope - sigma) * q))   # h continuous at the front
+    up.breaks.appendleft(q)
     return t, x, kind, sigma
 
 
@@ -117,44 +131,3 @@ def enter(sim):
     z = sim._zones[0]
     sim._fast_D = m.theta_f - z.up.segments[0][0]
     sim._fast_E = z.down.segments[-1][0] - m.k_theta
-
-
-def _step_float(sim):
-    """The same two events in float mode, through the deficit form of the laws."""
-    m = sim.model
-    z = sim._zones[0]
-    f = z.lower
-    up, down = z.up, z.down
-    t, kind = next_event(sim)
-    if kind is _UP:
-        up.segments.pop()
-        up.breaks.pop()
-        E = laws.wall_emitted_excess(m, sim._fast_D, m.zero)
-        R_x = m.k_theta + E
-        if R_x == down.segments[0][0]:
-            return t, m.zero, kind, None
-        sim._fast_E = E
-        q = -down.speed * t
-        slope, b = down.segments[0]
-        down.segments.append((R_x, b + (slope - R_x) * q))
-        down.breaks.append(q)
-        return t, m.zero, kind, R_x
-    E = sim._fast_E
-    if not E > 0:
-        return None
-    x = f.x0 + f.speed * (t - f.t0)
-    down.segments.popleft()
-    down.breaks.popleft()
-    s = laws.front_regime_B_speed_from_excess(m, E, f.ahead)
-    f.x0, f.t0, f.speed = x, t, s
-    D = laws.front_emitted_deficit(m, s, f.ahead)
-    sigma = m.theta_f - D
-    slope, b = up.segments[0]
-    if sigma != slope:
-        sim._fast_D = D
-        q = x - up.speed * t
-        up.segments.appendleft((sigma, b + (slope - sigma) * q))
-        up.breaks.appendleft(q)
-    else:
-        sigma = None
-    return t, x, kind, sigma
