@@ -34,6 +34,7 @@ from .engine import EventKind, Simulation
 from .errors import UnsupportedRegimeError
 from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
+from .observe import record
 
 __all__ = ["main"]
 
@@ -375,28 +376,24 @@ def _simulate(args):
     until = model.number(args.until, "--until") if args.until is not None else None
     total = None if until is not None else (args.events if args.events is not None else 2 * (args.periods or 10))
     progress = _Progress(total)
-    done = 0
+    counted = {"done": 0}
+
+    def observe(_, ev):
+        if ev is None:                               # record's sample at the end of --until
+            return
+        counted["done"] += 1
+        done = counted["done"]
+        rec.add(ev)
+        if args.checkpoint and done % args.every == 0:
+            _write_atomically(args.checkpoint, sim.to_json())
+        if done % 1000 == 0:
+            progress.update(done)
+
     try:
-        while True:
-            if total is not None and done >= total:
-                break
-            if until is not None:
-                nxt = sim.next_event_time()
-                if nxt is None or nxt > until:
-                    break
-            ev = sim.step()
-            if ev is None:
-                break
-            done += 1
-            rec.add(ev)
-            if args.checkpoint and done % args.every == 0:
-                _write_atomically(args.checkpoint, sim.to_json())
-            if done % 1000 == 0:
-                progress.update(done)
+        span = dict(until=until) if until is not None else dict(events=total)
+        record(sim, **span, every=1, observables=(), observer=observe)
     finally:
         progress.close()
-    if until is not None:
-        sim.run_until(until)
     if args.checkpoint:
         _write_atomically(args.checkpoint, sim.to_json())
     return model, sim, rec

@@ -415,7 +415,7 @@ class Simulation:
     def _R(self, z, x, t, index):
         """R = r + k h at x from the zone's downhill segment ``index``."""
         down = z.down
-        return down.value(index, down.q_of(x, t)) - self.model.c * t
+        return laws.downhill_value(self.model, down.value(index, down.q_of(x, t)), t)
 
     def _edge(self, z, end, t):
         """(x, h, h_x, R_x, r) on the zone side of its lower (end=0) or upper (end=-1) edge."""
@@ -423,7 +423,7 @@ class Simulation:
         x = b.x(t)
         h = self._h(z, x, t, end)
         R = self._R(z, x, t, end)
-        return x, h, z.up.slope(end), z.down.slope(end), R - self.model.k * h
+        return x, h, z.up.slope(end), z.down.slope(end), laws.rolling_thickness(self.model, R, h)
 
     def _static_ahead(self, zi, x):
         """Static height, slope and next break ahead of the front of zone ``zi`` at x."""
@@ -566,7 +566,7 @@ class Simulation:
             s = laws.front_regime_B_speed(m, R_x, g_slope)
         else:
             f.regime = "R"
-            s = laws.front_retreat_speed(m, h_x, R_x - m.k * h_x)
+            s = laws.front_retreat_speed(m, h_x, laws.rolling_thickness(m, R_x, h_x))
         f.anchor(x, t, s)
         f.ahead = None if f.regime == "R" else g_slope
         if f.regime == "R":
@@ -670,7 +670,7 @@ class Simulation:
     def _edge_r(self, t):
         """r at the open edge now, on the lowest zone's side."""
         z = self._zones[0]
-        return self._R(z, self._far[1], t, 0) - self.model.k * self._far[2]
+        return laws.rolling_thickness(self.model, self._R(z, self._far[1], t, 0), self._far[2])
 
     def _outflow_since(self, t):
         """What spilled since the last edge event: v times the integral of r(-L), which is linear in t."""
@@ -707,7 +707,7 @@ class Simulation:
         if tl.regime == "A":
             s = laws.tail_regime_A_speed(m)
         else:
-            s = laws.tail_regime_B_speed(m, h_x, R_x - m.k * h_x)
+            s = laws.tail_regime_B_speed(m, h_x, laws.rolling_thickness(m, R_x, h_x))
         tl.anchor(x, t, s)
         tl.trail = (x, h, laws.frozen_slope(m, h_x, s))
         self._reschedule(z, upper=True)
@@ -1017,10 +1017,11 @@ class Simulation:
         for j, (q, x) in enumerate(zip(dq, dx)):
             i = up.index_left(up.q_of(x, t))               # segment it is in (entering from above)
             h = self._h(z, x, t, i)
-            r = min(self._R(z, x, t, j), self._R(z, x, t, j + 1)) - m.k * h
+            r = laws.rolling_thickness(m, min(self._R(z, x, t, j), self._R(z, x, t, j + 1)), h)
             pieces = ((laws.rolling_rate_on_downhill(m, up.slope(n)),
                        t + (x - ux[n - 1]) / gap if n > 0 else None,
-                       m.k * h_jump[n - 1] if n > 0 else None) for n in range(i, -1, -1))
+                       -laws.rolling_thickness(m, 0, h_jump[n - 1]) if n > 0 else None)
+                      for n in range(i, -1, -1))
             found = self._zero_along(t, r, pieces, leave(x, down.speed), best and best[0])
             if found is not None:
                 best = (found[0], q, down, found[1])
@@ -1028,7 +1029,7 @@ class Simulation:
         # crosses a downhill break above it (r jumps by [R] there)
         for i, (q, x) in enumerate(zip(uq, ux)):
             j = down.index_right(down.q_of(x, t))
-            r = self._R(z, x, t, j) - m.k * self._h(z, x, t, i)
+            r = laws.rolling_thickness(m, self._R(z, x, t, j), self._h(z, x, t, i))
             pieces = ((laws.rolling_rate_on_uphill(m, down.slope(n)),
                        t + (dx[n] - x) / gap if n < len(dx) else None,
                        R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
@@ -1089,7 +1090,7 @@ class Simulation:
 
         def values(x, i, j):
             h = self._h(z, x, t, i)
-            return h, self._R(z, x, t, j) - m.k * h
+            return h, laws.rolling_thickness(m, self._R(z, x, t, j), h)
 
         pts = []
         i = j = 0

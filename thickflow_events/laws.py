@@ -29,6 +29,8 @@ __all__ = [
     "downhill_invariant",
     "height_from_invariant",
     "rolling_from_invariants",
+    "downhill_value",
+    "rolling_thickness",
     "wall_emitted_slope",
     "wall_invariant",
     "front_regime_A_speed",
@@ -101,9 +103,19 @@ def height_from_invariant(model, w, t):
     return w + model.v_u * model.theta_f * t
 
 
+def downhill_value(model, u, t):
+    """``R = r + k h`` from the downhill invariant: ``R = u - c t`` (MODEL.md 2)."""
+    return u - model.c * t
+
+
+def rolling_thickness(model, R, h):
+    """``r = R - k h``; being linear, it also turns slopes ``(R_x, h_x)`` into ``r_x`` (MODEL.md 2)."""
+    return R - model.k * h
+
+
 def rolling_from_invariants(model, u, h, t):
     """Rolling thickness from the downhill invariant and the height: ``r = u - c t - k h``."""
-    return u - model.c * t - model.k * h
+    return rolling_thickness(model, downhill_value(model, u, t), h)
 
 
 # --- Section 3.1: the inflow wall at x = 0 ------------------------------------------------------
