@@ -76,3 +76,14 @@ def test_random_scenarios_float_equals_exact(seed):
     except tfe.UnsupportedRegimeError:
         return
     agree(e, f)
+
+
+def test_float_detachment_does_not_split_again_at_a_rounded_break():
+    """Seed 2097152: in floats a break a rounding error from the split point ended there, not a new split."""
+    rng = random.Random(2097152)
+    args = random_model_args(rng)
+    kw = dict(inflow=random_inflow(rng))
+    if rng.random() < 0.7:
+        kw["pile"] = random_pile(rng, args[2])
+    e, f, _, _ = run_pair(args, kw, n=30)
+    agree(e, f)

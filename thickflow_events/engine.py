@@ -787,8 +787,9 @@ class Simulation:
                 law="detachment (MODEL.md 3.4, 3.5)", x=x[1],
                 detail="a break crosses a step of h reflected by the closed wall and r would drop below "
                        "0 at once; the laws cover a zero of r that is reached continuously")
-        upper_up = z.up.split(z.up.q_of(x, t), t, self._ended_breaks)
-        upper_down = z.down.split(z.down.q_of(x, t), t, self._ended_breaks)
+        qu, qd = z.up.q_of(x, t), z.down.q_of(x, t)
+        upper_up = z.up.split(qu, t, self._ended_breaks, self._slack(qu))
+        upper_down = z.down.split(qd, t, self._ended_breaks, self._slack(qd))
         old_upper = z.upper
         front = Boundary("front", "B", x, t, m.zero, self._track)
         tail = Boundary("tail", "B", x, t, m.zero, self._track)

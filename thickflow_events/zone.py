@@ -178,14 +178,15 @@ class Family:
             self.segments.pop()
             self._close(-1, t, self.x_of(q, t))
 
-    def split(self, q, t, ended) -> "Family":
+    def split(self, q, t, ended, tol=0) -> "Family":
         """Cut the family at coordinate q; keep the part below and return the part above.
 
-        A break exactly at q ends there. The segment that contains q goes to both parts.
+        A break at q (within ``tol``, for rounding in float mode) ends there. The segment that
+        contains q goes to both parts.
         """
         upper = Family(self.name, self.speed, ended)
-        lo = bisect_left(self.breaks, q)
-        hi = bisect_right(self.breaks, q)
+        lo = bisect_left(self.breaks, q - tol)
+        hi = bisect_right(self.breaks, q + tol)
         brks, segs = list(self.breaks), list(self.segments)
         born = list(self.born) if self.born is not None else None
         if born is not None:
