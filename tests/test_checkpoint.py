@@ -57,7 +57,7 @@ def test_the_json_is_versioned_and_exact():
     sim = tfe.Simulation(M, r0=1)
     sim.run_events(3)
     data = json.loads(sim.to_json())
-    assert data["format"] == "thickflow_events.checkpoint" and data["version"] == 1
+    assert data["format"] == "thickflow_events.checkpoint" and data["version"] == 2
     assert data["time"] == "143/5" and data["model"] == {"v": "3/10", "v_u": "1", "theta_f": "1/2"}
 
 
@@ -74,7 +74,7 @@ def corrupt(mutate):
 
 
 @pytest.mark.parametrize("mutate,field", [
-    (lambda d: d.update(version=2), "version"),
+    (lambda d: d.update(version=1), "version"),
     (lambda d: d.update(format="other"), "format"),
     (lambda d: d.pop("static"), "static"),
     (lambda d: d.pop("queue"), "queue"),
@@ -110,6 +110,25 @@ def test_a_queue_that_does_not_match_the_state_is_refused():
         d["queue"][0]["time"] = str(F(d["queue"][0]["time"]) + 1)
     with pytest.raises(ValueError, match="queue"):
         tfe.Simulation.from_json(corrupt(shift))
+
+
+def test_speeds_are_not_saved_but_recomputed_by_the_laws():
+    """A checkpoint holds anchors and regimes, never speeds: the laws give them again on load."""
+    sim = tfe.Simulation(M, inflow=[(0, 1), (15, 1), (15, F(1, 5))])
+    sim.run_events(5)
+    data = json.loads(sim.to_json())
+    assert all("speed" not in z["lower"] for z in data["zones"])
+    again = tfe.Simulation.from_json(sim.to_json())
+    assert [e.front_speed for e in again.run_events(6)] == [e.front_speed for e in sim.run_events(6)]
+
+
+def test_an_edited_front_anchor_is_refused():
+    """Moving a front's saved anchor makes r nonzero at a regime-B front: the load says which invariant."""
+    def move(d):
+        lower = d["zones"][0]["lower"]
+        lower["x0"] = str(F(lower["x0"]) - F(1, 7))
+    with pytest.raises(ValueError, match="invariant"):
+        tfe.Simulation.from_json(corrupt(move))
 
 
 def test_not_json_is_refused():

@@ -108,7 +108,7 @@ def test_unsupported_state_names_time_place_and_law():
     """A state the laws do not cover raises UnsupportedRegimeError with the time, the place and the law."""
     sim = tfe.Simulation(EXACT, r0=1)
     # corrupt the arriving downhill slope so the switch to regime B would retreat (R_x <= k theta_f)
-    down = sim._zones[0].down
+    down = sim.state.zones[0].down
     slope, b = down.segments[0]
     down.segments[0] = (Fraction(-1), b)
     with pytest.raises(tfe.UnsupportedRegimeError) as info:

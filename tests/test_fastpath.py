@@ -10,7 +10,7 @@ from conftest import paper_parameters
 
 
 def state(sim):
-    z = sim._zones[0]
+    z = sim.state.zones[0]
     return (sim.time, list(z.up.segments), list(z.up.breaks), list(z.down.segments),
             list(z.down.breaks), z.lower.x0, z.lower.t0, z.lower.speed, z.lower.regime)
 

@@ -81,7 +81,7 @@ def run_engine(model, kw, times):
         t = F(t)
         while sim.next_event_time() is not None and sim.next_event_time() <= t:
             if sim.step() is not None:
-                fronts.update((z.lower.regime, z.lower.speed) for z in sim._zones)
+                fronts.update((z.lower.regime, z.lower.speed) for z in sim.state.zones)
         sim.run_until(t)
         r, h = sim.profiles()
         snaps.append(Snapshot(t, r, h, tuple(sim.zones()), sim.regime))
@@ -126,7 +126,7 @@ def edge_error(zones, intervals):
 
 def grid_states(model, kw, times, L, n):
     """Run the grid at n cells (inflow and pile from ``kw``) and return (dx, [(x, r, h) at each time])."""
-    inflow = tfe.Simulation(model, **kw)._inflow          # the engine's schedule, r0(t) exact
+    inflow = tfe.Simulation(model, **kw).inflow          # the engine's schedule, r0(t) exact
     g = GridSolver(float(model.v), float(model.v_u), float(model.theta_f), L=L, n_cells=n,
                    h0=pile_h0(kw.get("pile")), inflow=lambda t: float(inflow(F(t))))
     states = []

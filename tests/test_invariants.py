@@ -5,6 +5,7 @@ from fractions import Fraction
 from hypothesis import given, strategies as st
 
 import thickflow_events as tfe
+from thickflow_events.checks import check_state
 
 from conftest import paper_parameters, positive_rationals
 
@@ -92,13 +93,12 @@ def test_scaling_in_speeds(params, b):
 
 
 def test_check_detects_a_broken_state():
-    """_check() fails when the state is corrupted (so the invariants are really checked)."""
+    """check_state() fails when the state is corrupted (so the invariants are really checked)."""
     import pytest
     sim = sim_for((Fraction(3, 10), 1, Fraction(1, 2), 1))
     sim.run_events(3)
-    up = sim._zones[0].up
+    up = sim.state.zones[0].up
     slope, b = up.segments[0]
     up.segments[0] = (slope, b + 1)               # a made-up jump in h at the front
-    sim._cache = None
     with pytest.raises(AssertionError):
-        sim._check()
+        check_state(sim)

@@ -37,7 +37,7 @@ def test_critical_pile_front_retreats_at_v_u_after_the_toe():
     sim = tfe.Simulation(M, r0=1, pile=[(-4, 0), (0, 2)], check=True)
     seen = []
     for ev in sim.events():
-        seen.append((ev.kind, sim.regime, sim._zones[0].lower.speed, ev.x))
+        seen.append((ev.kind, sim.regime, sim.state.zones[0].lower.speed, ev.x))
         if ev.kind is EventKind.DOWNHILL_AT_FRONT:
             break
     switch = [s for s in seen if s[0] is EventKind.FRONT_A_TO_B]
@@ -93,8 +93,8 @@ def test_stop_tail_is_regime_A_then_B():
     """An abrupt stop gives a regime-A tail at -v, whose jump decays until it becomes regime B."""
     sim = tfe.Simulation(M, inflow=[(0, 1), (20, 1), (20, 0)], history=True)
     sim.run_until(F(20))
-    z = sim._zones[0]
-    assert z.upper.kind == "tail" and z.upper.regime == "A" and z.upper.speed == -M.v
+    z = sim.state.zones[0]
+    assert z.upper.path_kind == "tail" and z.upper.regime == "A" and z.upper.speed == -M.v
     sim.run_until(F(21))
     assert sim.zones()[0][1] == -M.v * 1                    # the tail left the wall at -v
     assert sim.r(F(-3, 10) - F(1, 10**6)) > 0 and sim.r(F(-3, 10) + F(1, 10**6)) == 0
@@ -124,8 +124,8 @@ def test_detachment_splits_a_zone_in_two():
     zones = sim.zones()
     assert len(zones) == 2 and zones[0][1] == zones[1][0] == ev.x
     assert sim.r(ev.x) == 0 and sim.front == zones[0][0]
-    lower, upper = sim._zones
-    assert lower.upper.kind == "tail" and upper.lower.kind == "front"
+    lower, upper = sim.state.zones
+    assert lower.upper.path_kind == "tail" and upper.lower.path_kind == "front"
 
 
 def test_ramp_from_zero_is_unsupported_with_time_place_and_law():

@@ -325,8 +325,8 @@ class _Record:
         self.slope_equal = 0
         self.worst = None
         self.oracle = None
-        if (not sim._inflow.breakpoints and not sim._initial.breakpoints and sim._initial.constant_left == 0
-                and sim._far is None):
+        if (not sim.inflow.breakpoints and not sim.initial_pile.breakpoints and sim.initial_pile.constant_left == 0
+                and sim.far is None):
             self.oracle = analytic.PouringSolution.from_model(sim.model, sim.r0())
         self.last_stall = None
         self.width_range = None
@@ -409,7 +409,7 @@ def _summary(model, sim, rec):
         "layer_widths": rec.widths,
         "layer_width_range": list(rec.width_range) if rec.width_range else None,
         "stall_positions": rec.first_stalls + list(rec.stalls),
-        "outflow": sim.outflow() if sim._far is not None and sim._far[0] == "edge" else None,
+        "outflow": sim.outflow() if sim.spills else None,
         "outflow_rate": sim.outflow_rate(),
     }
     if rec.oracle is not None:

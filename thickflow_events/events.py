@@ -10,7 +10,7 @@ import enum
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Event", "EventKind"]
+__all__ = ["Event", "EventKind", "Regime", "Fired"]
 
 
 class EventKind(str, enum.Enum):
@@ -53,6 +53,25 @@ class EventKind(str, enum.Enum):
 _RANK = {kind: i for i, kind in enumerate(EventKind)}
 
 
+class Regime(str, enum.Enum):
+    """The regime of a front or a tail (MODEL.md 3.2, 3.3).
+
+    ``A``: r jumps between r- > 0 and 0 at the boundary; ``B``: r falls continuously to 0 there;
+    ``RETREAT``: a regime-B front whose zone dies from its lower end, climbing uphill. The values
+    are the one-letter names ``'A'``, ``'B'`` and ``'R'``, and compare equal to them.
+
+    >>> Regime.RETREAT == "R", str(Regime.A)
+    (True, 'A')
+    """
+
+    A = "A"
+    B = "B"
+    RETREAT = "R"
+
+    def __str__(self) -> str:
+        return self.value
+
+
 @dataclass(frozen=True, slots=True)
 class Event:
     """One processed event.
@@ -69,3 +88,18 @@ class Event:
     kind: EventKind
     emitted: Any = None
     front_speed: Any = None
+
+
+@dataclass(slots=True)
+class Fired:
+    """What an owner reports when it fires: the event's kind, place and emitted slope, the owners
+    whose certificates it may have changed (``touched``), and those that no longer exist (``gone``).
+
+    ``kind`` None means the entry changed nothing (it is not an event).
+    """
+
+    kind: Any
+    x: Any = None
+    emitted: Any = None
+    touched: Any = ()
+    gone: Any = ()

@@ -1,8 +1,10 @@
-"""Checkpoints: a simulation's whole state as JSON, and back, into exactly the same event stream.
+"""Checkpoints: a simulation's independent state as JSON, and back, into exactly the same event stream.
 
 ``Simulation.to_json()`` writes the model, the scenario, the static ground, every zone (its two
-characteristic families and its edges) and the queue of scheduled events, in the order they are
-queued, so that ties resolve as they would have. Exact values are written as ``"p/q"`` strings,
+characteristic families, and each edge's anchor, regime and trail) and the order of the scheduled
+events, so that ties resolve as they would have. Speeds and scheduled times are not saved: on
+load the laws recompute them from the state, and the saved order must name exactly the events
+the state implies. So a checkpoint cannot carry an inconsistent state. Exact values are written as ``"p/q"`` strings,
 floats as JSON numbers (which round-trip exactly). ``Simulation.from_json(s)`` checks everything it
 reads: a wrong format version, a missing field, a value that is not a rational, or a state that
 breaks an invariant raises ValueError naming the field. It never resumes a corrupt state.
@@ -14,18 +16,19 @@ import json
 import math
 from fractions import Fraction
 
+from . import laws
+from .boundaries import ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
 from .errors import UnsupportedRegimeError
-from .events import EventKind
+from .events import EventKind, Regime
+from .family import Family
 from .model import ThickFlow
 from .piecewise import PiecewiseLinear
-from .queue import EventQueue
 from .static import StaticProfile
-from .zone import Boundary, Family, Zone
 
 __all__ = ["FORMAT", "VERSION", "to_json", "from_json"]
 
 FORMAT = "thickflow_events.checkpoint"
-VERSION = 1
+VERSION = 2
 
 
 # --- writing ----------------------------------------------------------------------------------
@@ -42,14 +45,19 @@ def _family(fam: Family) -> dict:
             "breaks": [_num(q) for q in fam.breaks]}
 
 
-def _boundary(b: Boundary) -> dict:
-    return {"kind": b.kind, "regime": b.regime, "x0": _num(b.x0), "t0": _num(b.t0),
-            "speed": _num(b.speed), "ahead": None if b.ahead is None else _num(b.ahead),
-            "trail": None if b.trail is None else [_num(v) for v in b.trail]}
+def _edge(b) -> dict:
+    out = {"kind": b.path_kind}
+    if b.regime is not None:
+        out["regime"] = b.regime.value
+    if b.path_kind in ("front", "tail"):
+        out.update({"x0": _num(b.x0), "t0": _num(b.t0),
+                    "ahead": None if getattr(b, "ahead", None) is None else _num(b.ahead),
+                    "trail": None if b.trail is None else [_num(v) for v in b.trail]})
+    return out
 
 
 def to_json(sim) -> str:
-    """The state of ``sim`` as a JSON string (see the module docstring). Runtime complexity: O(n).
+    """The independent state of ``sim`` as a JSON string (see the module docstring). Runtime complexity: O(n).
 
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
@@ -59,47 +67,56 @@ def to_json(sim) -> str:
     >>> again.time, again.step() == sim.step()
     (Fraction(143, 5), True)
     """
-    if sim._track:
+    if sim.history is not None:
         raise ValueError("to_json() does not save the history of a Simulation(..., history=True); "
                          "checkpoint a run made without history")
-    if sim._in_fast:
-        sim._leave_fast()
-    zones = sim._zones
-    owners = {id(sim._inflow_owner): ["inflow"], id(sim._wall): ["wall"], id(sim._steady_owner): ["steady"]}
-    for i, z in enumerate(zones):
-        owners[id(z)] = ["zone", i, "interior"]
-        owners[id(z.lower)] = ["zone", i, "lower"]
-        if z.upper is not sim._wall:
-            owners[id(z.upper)] = ["zone", i, "upper"]
-    queue = [{"time": _num(e[0]), "kind": e[3].value, "owner": owners[id(e[4])]}
-             for e in sim._queue.live()]
-    g = sim._static
+    state = sim.state
+    m = sim.model
+    g = state.ground
+    far = state.far
+    far_d = None
+    if far is not None:
+        far_d = {"kind": far.path_kind, "at": _num(far.at), "height": _num(far.height)}
+        if sim.spills:
+            far_d["outflow"] = {"done": _num(far.done), "r": _num(far.r_since),
+                                "since": None if far.since is None else _num(far.since)}
+            far_d["steady"] = far.steady
     data = {
         "format": FORMAT,
         "version": VERSION,
-        "mode": sim.model.mode,
-        "backend": sim.model.backend,
-        "model": {"v": _num(sim.model.v), "v_u": _num(sim.model.v_u), "theta_f": _num(sim.model.theta_f)},
-        "inflow": {"points": [[_num(p) for p in pt] for pt in sim._inflow.points],
-                   "constant": _num(sim._inflow.constant_left)},
-        "initial": {"points": [[_num(p) for p in pt] for pt in sim._initial.points],
-                    "constant": _num(sim._initial.constant_left)},
+        "mode": m.mode,
+        "backend": m.backend,
+        "model": {"v": _num(m.v), "v_u": _num(m.v_u), "theta_f": _num(m.theta_f)},
+        "inflow": {"points": [[_num(p) for p in pt] for pt in state.inflow.points],
+                   "constant": _num(state.inflow.constant_left)},
+        "initial": {"points": [[_num(p) for p in pt] for pt in state.initial.points],
+                    "constant": _num(state.initial.constant_left)},
         "static": {"xs": [_num(x) for x in g.xs], "left": [_num(x) for x in g.left],
                    "right": [_num(x) for x in g.right], "floor": _num(g.floor)},
-        "far": None if sim._far is None else {"kind": sim._far[0], "at": _num(sim._far[1]),
-                                              "height": _num(sim._far[2])},
-        "outflow": {"done": _num(sim._outflow_done), "r": _num(sim._outflow_r),
-                    "since": None if sim._outflow_t0 is None else _num(sim._outflow_t0)},
-        "steady": sim._steady,
+        "far": far_d,
         "time": _num(sim.time),
-        "count": sim._count,
-        "mass0": _num(sim._mass0),
-        "options": {"check": sim._check_each, "fast": sim._fast_option},
-        "zones": [{"up": _family(z.up), "down": _family(z.down), "lower": _boundary(z.lower),
-                   "upper": "wall" if z.upper is sim._wall else _boundary(z.upper)} for z in zones],
-        "queue": queue,
+        "count": sim.event_count,
+        "mass0": _num(sim.initial_mass),
+        "options": {"check": sim.options["check"], "fast": sim.options["fast"]},
+        "zones": [{"up": _family(z.up), "down": _family(z.down), "lower": _edge(z.lower),
+                   "upper": "wall" if state.is_wall(z.upper) else _edge(z.upper)} for z in state.zones],
+        "queue": [{"time": _num(when), "kind": kind.value, "owner": _owner_name(state, owner)}
+                  for when, kind, owner in sim.scheduled()],
     }
     return json.dumps(data)
+
+
+def _owner_name(state, owner):
+    """Where an owner sits in the state, for the order of simultaneous entries."""
+    if owner is state.schedule:
+        return ["inflow"]
+    if state.is_wall(owner):
+        return ["wall"]
+    for i, z in enumerate(state.zones):
+        for role, obj in (("interior", z), ("lower", z.lower), ("upper", z.upper)):
+            if obj is owner:
+                return ["zone", i, role]
+    raise AssertionError(f"queued owner {owner!r} is not in the state")
 
 
 # --- reading ----------------------------------------------------------------------------------
@@ -168,24 +185,73 @@ def _read_family(rd, obj, field, name, speed):
     return fam
 
 
-def _read_boundary(rd, obj, field, kinds):
+_REGIMES = {"front": ("A", "B", "R"), "tail": ("A", "B")}
+
+
+def _read_edge(rd, obj, field, kinds, far):
+    """A front or a tail from its saved anchor, regime and trail; the far boundary by its kind."""
     kind = _get(obj, "kind", f"{field}.kind", str)
     if kind not in kinds:
         raise ValueError(f"checkpoint field {field}.kind must be one of {kinds} (got {kind!r})")
+    if kind not in _REGIMES:
+        return far
     regime = _get(obj, "regime", f"{field}.regime")
-    allowed = {"front": ("A", "B", "R"), "tail": ("A", "B")}.get(kind, (None,))
-    if regime not in allowed:
-        raise ValueError(f"checkpoint field {field}.regime must be one of {allowed} (got {regime!r})")
-    b = Boundary(kind, regime, rd.num(_get(obj, "x0", f"{field}.x0"), f"{field}.x0"),
-                 rd.num(_get(obj, "t0", f"{field}.t0"), f"{field}.t0"),
-                 rd.num(_get(obj, "speed", f"{field}.speed"), f"{field}.speed"))
-    b.ahead = rd.opt(_get(obj, "ahead", f"{field}.ahead"), f"{field}.ahead")
+    if regime not in _REGIMES[kind]:
+        raise ValueError(f"checkpoint field {field}.regime must be one of {_REGIMES[kind]} (got {regime!r})")
+    cls = Front if kind == "front" else Tail
+    x0 = rd.num(_get(obj, "x0", f"{field}.x0"), f"{field}.x0")
+    t0 = rd.num(_get(obj, "t0", f"{field}.t0"), f"{field}.t0")
+    b = cls(Regime(regime), x0, t0, 0 * x0)
+    if kind == "front":
+        b.ahead = rd.opt(_get(obj, "ahead", f"{field}.ahead"), f"{field}.ahead")
     trail = _get(obj, "trail", f"{field}.trail")
     if trail is not None:
         if not isinstance(trail, list) or len(trail) != 3:
             raise ValueError(f"checkpoint field {field}.trail must be [x, h, slope] or null")
         b.trail = tuple(rd.num(v, f"{field}.trail") for v in trail)
     return b
+
+
+def _read_far(rd, obj, model):
+    if obj is None:
+        return None
+    kind = _get(obj, "kind", "far.kind", str)
+    if kind not in ("edge", "closed"):
+        raise ValueError(f"checkpoint field far.kind must be 'edge' or 'closed' (got {kind!r})")
+    at = rd.num(_get(obj, "at", "far.at"), "far.at")
+    height = rd.num(_get(obj, "height", "far.height"), "far.height")
+    if not at < 0:
+        raise ValueError(f"checkpoint field far.at must be < 0 (got {at})")
+    if kind == "closed":
+        return ClosedWallBoundary(at, height, model.zero)
+    far = OpenEdgeBoundary(at, height, model.zero)
+    out = _get(obj, "outflow", "far.outflow", dict)
+    far.done = rd.num(_get(out, "done", "far.outflow.done"), "far.outflow.done")
+    far.r_since = rd.num(_get(out, "r", "far.outflow.r"), "far.outflow.r")
+    far.since = rd.opt(_get(out, "since", "far.outflow.since"), "far.outflow.since")
+    far.steady = _get(obj, "steady", "far.steady", bool)
+    return far
+
+
+def _derive(sim, zones, field_of):
+    """Recompute every edge's speed by the laws, and check the saved anchors and trails against them."""
+    state = sim.state
+    t = sim.time
+    for z, f in zip(zones, field_of):
+        for end, edge, role in ((0, z.lower, "lower"), (-1, z.upper, "upper")):
+            if edge is state.far or state.is_wall(edge):
+                continue
+            speed = edge.law_speed(state, t)
+            edge.speed = speed
+            if edge.trail is not None:
+                m = sim.model
+                x, h, h_x, _, _ = z.edge_state(m, end, t)
+                tx, th, slope = edge.trail
+                if not sim.policy.same_slope(slope, laws.frozen_slope(m, h_x, speed)):
+                    raise ValueError(f"checkpoint field {f}.{role}.trail: slope {slope} is not the one the "
+                                     f"laws give ({laws.frozen_slope(m, h_x, speed)})")
+            if (edge.regime is Regime.RETREAT) != (edge.trail is not None) and role == "lower":
+                raise ValueError(f"checkpoint field {f}.{role}.trail: a front lays a trail only while it retreats")
 
 
 def from_json(cls, text: str):
@@ -229,79 +295,63 @@ def from_json(cls, text: str):
         raise ValueError("checkpoint field static.xs must be strictly ascending")
     static = StaticProfile(zip(cols["xs"], cols["left"], cols["right"]),
                            rd.num(_get(st, "floor", "static.floor"), "static.floor"))
-    far = _get(data, "far", "far")
-    if far is not None:
-        kind = _get(far, "kind", "far.kind", str)
-        if kind not in ("edge", "closed"):
-            raise ValueError(f"checkpoint field far.kind must be 'edge' or 'closed' (got {kind!r})")
-        far = (kind, rd.num(_get(far, "at", "far.at"), "far.at"), rd.num(_get(far, "height", "far.height"), "far.height"))
-    outflow = _get(data, "outflow", "outflow", dict)
+    far = _read_far(rd, _get(data, "far", "far"), model)
     count = _get(data, "count", "count", int)
     if count < 0:
         raise ValueError(f"checkpoint field count must be >= 0 (got {count})")
-    sim._restore(model, inflow=inflow, initial=initial, static=static,
-                 time=rd.num(_get(data, "time", "time"), "time"), count=count,
-                 mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
-                 check=bool(options.get("check", False)), fast=bool(options.get("fast", True)), far=far)
-    sim._outflow_done = rd.num(_get(outflow, "done", "outflow.done"), "outflow.done")
-    sim._outflow_r = rd.num(_get(outflow, "r", "outflow.r"), "outflow.r")
-    sim._outflow_t0 = rd.opt(_get(outflow, "since", "outflow.since"), "outflow.since")
-    sim._steady = bool(_get(data, "steady", "steady", bool))
-    zones = []
-    for i, zd in enumerate(_get(data, "zones", "zones", list)):
+    sim._setup(model, inflow=inflow, initial=initial, ground=static, far=far,
+               time=rd.num(_get(data, "time", "time"), "time"), count=count,
+               mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
+               check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
+    state = sim.state
+    zones, fields = [], []
+    saved = _get(data, "zones", "zones", list)
+    lower_kinds = ("front",) if far is None else ("front", far.path_kind)
+    for i, zd in enumerate(saved):
         f = f"zones[{i}]"
-        up = _read_family(rd, _get(zd, "up", f"{f}.up", dict), f"{f}.up", "uphill", model.v_u)
-        down = _read_family(rd, _get(zd, "down", f"{f}.down", dict), f"{f}.down", "downhill", -model.v)
-        lower = _read_boundary(rd, _get(zd, "lower", f"{f}.lower", dict), f"{f}.lower",
-                               ("front",) if far is None else ("front", far[0]))
+        up = _read_family(rd, _get(zd, "up", f"{f}.up", dict), f"{f}.up", "uphill", laws.uphill_speed(model))
+        down = _read_family(rd, _get(zd, "down", f"{f}.down", dict), f"{f}.down", "downhill",
+                            laws.downhill_speed(model))
+        lower = _read_edge(rd, _get(zd, "lower", f"{f}.lower", dict), f"{f}.lower", lower_kinds, far)
+        if lower is far and i != 0:
+            raise ValueError(f"checkpoint field {f}.lower: only the lowest zone can reach the far boundary")
         upper_d = _get(zd, "upper", f"{f}.upper")
         if upper_d == "wall":
-            if i != len(data["zones"]) - 1:
+            if i != len(saved) - 1:
                 raise ValueError(f"checkpoint field {f}.upper: only the highest zone can reach the wall")
-            upper = sim._wall
+            upper = state.wall
         else:
-            upper = _read_boundary(rd, upper_d, f"{f}.upper", ("tail",))
+            upper = _read_edge(rd, upper_d, f"{f}.upper", ("tail",), far)
             if upper.trail is None:
                 raise ValueError(f"checkpoint field {f}.upper.trail is missing for a tail")
-        z = Zone(up, down, lower, upper)
-        if upper is sim._wall:
-            sim._wall_zone = z
-        zones.append(z)
-    sim._zones = zones
-    try:
-        sim._check()
-        for z in sim._zones:                       # what the state itself schedules
-            sim._reschedule(z, lower=True, upper=True)
-        sim._schedule_inflow(sim.time)
-    except (AssertionError, UnsupportedRegimeError, ArithmeticError, IndexError, TypeError) as exc:
-        raise ValueError(f"checkpoint state breaks an invariant: {exc}") from None
-    rebuilt = sorted((e[3].rank, e[0]) for e in sim._queue.live())
-    sim._queue = EventQueue()                      # the saved queue, in its order (ties as saved)
+        zones.append(state.new_zone(up, down, lower, upper))
+        fields.append(f)
     kinds = {k.value: k for k in EventKind}
+    entries = []
     for j, e in enumerate(_get(data, "queue", "queue", list)):
         f = f"queue[{j}]"
         when = rd.num(_get(e, "time", f"{f}.time"), f"{f}.time")
         kind = kinds.get(_get(e, "kind", f"{f}.kind"))
         if kind is None:
             raise ValueError(f"checkpoint field {f}.kind is not an event kind (got {e.get('kind')!r})")
-        sim._queue.push(when, kind.rank, kind, _owner(sim, _get(e, "owner", f"{f}.owner", list), f"{f}.owner"))
-    saved = sorted((e[3].rank, e[0]) for e in sim._queue.live())
-    slack = 0 if mode == "exact" else 1e-9 * (1 + abs(float(sim.time)))
-    if len(saved) != len(rebuilt) or any(a[0] != b[0] or abs(a[1] - b[1]) > slack
-                                         for a, b in zip(saved, rebuilt)):
-        raise ValueError("checkpoint field queue does not match the state it was saved with")
+        entries.append((when, kind, _get(e, "owner", f"{f}.owner", list), f))
+    try:
+        state.zones[:] = zones
+        _derive(sim, zones, fields)
+        sim._check()
+        sim.restore_zones(zones, [(when, kind, _owner(state, ref, f"{f}.owner")) for when, kind, ref, f in entries])
+    except (AssertionError, UnsupportedRegimeError, ArithmeticError, IndexError, TypeError) as exc:
+        raise ValueError(f"checkpoint state breaks an invariant: {exc}") from None
     return sim
 
 
-def _owner(sim, ref, field):
+def _owner(state, ref, field):
     if ref == ["inflow"]:
-        return sim._inflow_owner
+        return state.schedule
     if ref == ["wall"]:
-        return sim._wall
-    if ref == ["steady"]:
-        return sim._steady_owner
-    if len(ref) == 3 and ref[0] == "zone" and isinstance(ref[1], int) and 0 <= ref[1] < len(sim._zones):
-        z = sim._zones[ref[1]]
+        return state.wall
+    if len(ref) == 3 and ref[0] == "zone" and isinstance(ref[1], int) and 0 <= ref[1] < len(state.zones):
+        z = state.zones[ref[1]]
         role = {"interior": z, "lower": z.lower, "upper": z.upper}.get(ref[2])
         if role is not None:
             return role

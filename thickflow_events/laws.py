@@ -20,6 +20,7 @@ object with ``v``, ``v_u``, ``theta_f``, ``k`` and ``c``) and works in the model
 from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
+from .events import Regime
 
 __all__ = [
     "coefficients",
@@ -52,6 +53,22 @@ __all__ = [
     "front_emitted_deficit",
     "wall_emitted_excess",
     "front_regime_B_speed_from_excess",
+    "slope_deficit",
+    "slope_excess",
+    "slope_from_deficit",
+    "slope_from_excess",
+    "front_regime",
+    "front_speed",
+    "tail_regime",
+    "tail_speed",
+    "rolling_jump_across_step",
+    "closed_wall_holds",
+    "open_edge_is_steady",
+    "cell_period",
+    "inflow_mass",
+    "layer_width",
+    "rolling_magnitude",
+    "first_event_time",
 ]
 
 
@@ -265,6 +282,26 @@ def wall_emitted_excess(model, deficit, dr0_dt):
     return E + dr0_dt / model.v if dr0_dt else E
 
 
+def slope_deficit(model, h_x):
+    """``theta_f - h_x``: how far an uphill slope lies below repose."""
+    return model.theta_f - h_x
+
+
+def slope_excess(model, R_x):
+    """``R_x - k theta_f``: how far a downhill slope lies above the advance/retreat threshold."""
+    return R_x - model.k_theta
+
+
+def slope_from_deficit(model, deficit):
+    """The uphill slope ``h_x = theta_f - deficit``."""
+    return model.theta_f - deficit
+
+
+def slope_from_excess(model, excess):
+    """The downhill slope ``R_x = k theta_f + excess``."""
+    return model.k_theta + excess
+
+
 def front_regime_B_speed_from_excess(model, excess, g_slope):
     """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (MODEL.md 3.2)."""
     if not excess > 0:
@@ -303,6 +340,103 @@ def closed_wall_emitted_slope(model, R_x):
     return model.theta_f - model.v * (R_x - model.k_theta) / (model.k * model.v_u)
 
 
+# --- Regime transitions (MODEL.md 3.2, 3.3) -------------------------------------------------------
+
+def front_regime(model, regime, r_minus, R_x, r_slack):
+    """The regime of a front once what arrived has been absorbed (MODEL.md 3.2).
+
+    ``r_minus`` is r just uphill of the front, ``R_x`` the arriving downhill slope and ``r_slack``
+    the rounding allowance of r (0 in exact mode). A regime-B or retreating front that receives a
+    downhill jump (r- > 0) turns to regime A; otherwise regime A stays A, and a continuous front
+    advances in regime B while ``R_x > k theta_f`` and retreats otherwise.
+    """
+    if regime is not Regime.A:
+        if r_minus > r_slack:
+            return Regime.A
+        if r_minus < -r_slack:
+            raise UnsupportedRegimeError(law="front (MODEL.md 3.2)", detail=f"r = {r_minus} < 0 arrived at the front")
+        return Regime.B if front_regime_B_advances(model, R_x) else Regime.RETREAT
+    return Regime.A
+
+
+def front_speed(model, regime, h_x, R_x, g_slope):
+    """A front's speed in its regime (MODEL.md 3.2): -v in A, the regime-B law, or the retreat law.
+
+    ``h_x`` and ``R_x`` are the zone's slopes just uphill of the front, ``g_slope`` the static
+    slope ahead of it.
+    """
+    if regime is Regime.A:
+        return front_regime_A_speed(model)
+    if regime is Regime.B:
+        return front_regime_B_speed(model, R_x, g_slope)
+    return front_retreat_speed(model, h_x, rolling_thickness(model, R_x, h_x))
+
+
+def tail_regime(regime, r_minus, r_slack):
+    """The regime of a tail once what arrived has been absorbed (MODEL.md 3.3).
+
+    A regime-B tail that overtook a jump (r- > 0 below it) turns to A; a regime-A tail whose jump
+    is gone (r- <= 0) turns to B.
+    """
+    if regime is Regime.B and r_minus > r_slack:
+        return Regime.A
+    if regime is Regime.A and not r_minus > r_slack:
+        return Regime.B
+    return regime
+
+
+def tail_speed(model, regime, h_x, R_x):
+    """A tail's speed in its regime (MODEL.md 3.3): -v in A, the regime-B law otherwise."""
+    if regime is Regime.A:
+        return tail_regime_A_speed(model)
+    return tail_regime_B_speed(model, h_x, rolling_thickness(model, R_x, h_x))
+
+
+def rolling_jump_across_step(model, h_jump):
+    """The jump of r carried by a jump [h] of the uphill family at fixed R: ``[r] = -k [h]`` (MODEL.md 2)."""
+    return -model.k * h_jump
+
+
+def closed_wall_holds(model, R_x) -> bool:
+    """The closed-wall law holds while the arriving ``R_x >= k theta_f`` (within rounding) (MODEL.md 3.5).
+
+    Below that, the zone detaches from the wall as a retreating front.
+    """
+    return R_x >= model.k_theta - _slack(model, model.k_theta)
+
+
+def open_edge_is_steady(model, h_x, R_x, inflow_slope) -> bool:
+    """The open-edge pile is in its steady state when the whole zone carries the uphill slope
+    theta_f and the downhill slope the wall emits for it under a constant inflow (MODEL.md 3.5)."""
+    return (inflow_slope == 0 and h_x == open_edge_emitted_slope(model)
+            and R_x == wall_emitted_slope(model, h_x, inflow_slope))
+
+
+def cell_period(model, L):
+    """The period of a closed cell of length L once one zone spans it: ``P = L/v + L/v_u`` (MODEL.md 3.5)."""
+    return L / model.v + L / model.v_u
+
+
+def inflow_mass(model, r0_integral):
+    """The mass fed through the wall: v times the integral of r0 (MODEL.md 1)."""
+    return model.v * r0_integral
+
+
+def rolling_magnitude(model, h, t):
+    """The size of the terms of ``r = u - c t - k h``, which sets the rounding of r in floats: ``|k h| + |c t|``."""
+    return abs(model.k * h) + abs(model.c * t)
+
+
+def layer_width(model, r0):
+    """The layer width ``lambda = (v + v_u) r0 / (v_u theta_f)`` (MODEL.md 4): the problem's length scale."""
+    return (model.v + model.v_u) * r0 / (model.v_u * model.theta_f)
+
+
+def first_event_time(model, r0):
+    """``t_1 = (v + v_u) r0 / (v v_u theta_f)`` (MODEL.md 4): the problem's time scale."""
+    return layer_width(model, r0) / model.v
+
+
 def _slack(model, scale):
-    """Rounding allowance in a comparison: 0 in exact mode, a few ulps of ``scale`` in float mode."""
-    return 0 if model.exact else 1e-12 * abs(scale)
+    """Rounding allowance in a comparison of speeds or slopes, from the model's number policy."""
+    return model.policy.relative(scale)

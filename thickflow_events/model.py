@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from . import laws
 from .numbers import EXACT, decide_mode, kind_of, positive, rational_type, to_mode
+from .policy import ExactPolicy, FloatPolicy
 
 __all__ = ["ThickFlow"]
 
@@ -29,7 +30,7 @@ class ThickFlow:
     """
 
     __slots__ = ("v", "v_u", "theta_f", "mode", "backend", "rational", "k", "c", "k_theta", "vu_theta",
-                 "wall_gain", "zero")
+                 "wall_gain", "zero", "policy")
 
     def __init__(self, v, v_u, theta_f, *, exact: bool | None = None, backend: str = "fractions"):
         raw = {"v": v, "v_u": v_u, "theta_f": theta_f}
@@ -42,8 +43,11 @@ class ThickFlow:
         rational = rational_type(backend)
         vals = {name: to_mode(value, mode, name, rational) for name, value in raw.items()}
         derived = laws.derived_constants(vals["v"], vals["v_u"], vals["theta_f"])
+        policy = (ExactPolicy() if mode == EXACT
+                  else FloatPolicy(slope=vals["theta_f"], speed=vals["v"] + vals["v_u"]))
         for name, value in (*vals.items(), *derived.items(), ("mode", mode), ("backend", backend),
-                            ("rational", rational), ("zero", to_mode(0, mode, "zero", rational))):
+                            ("rational", rational), ("zero", to_mode(0, mode, "zero", rational)),
+                            ("policy", policy)):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name, value):

@@ -90,7 +90,7 @@ def record(sim, *, until=None, events=None, every=1, per_decade=None,
         raise ValueError(f"unknown observables {unknown}; choose from {sorted(OBSERVABLES)}")
     if events is not None and (isinstance(events, bool) or not isinstance(events, int) or events < 0):
         raise ValueError(f"events must be a whole number >= 0 (got {events!r})")
-    limit = None if until is None else sim._time_arg(until, "until")
+    limit = None if until is None else sim.time_arg(until, "until")
     if limit is not None and limit < sim.time:
         raise ValueError(f"until ({limit}) is before the current time ({sim.time})")
     due = _sampler(every, per_decade)

@@ -564,8 +564,8 @@ def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
     lows = [f.breakpoints[0] for _, r, h in snaps for f in (r, h) if f.breakpoints]
     x_lo = min(lows + [zero])
     a = x_lo - ((zero - x_lo) / 10 if x_lo < zero else 1)
-    if sim._far is not None:
-        a = sim._far[1]                        # nothing lies beyond the far boundary
+    if sim.far is not None:
+        a = sim.far                        # nothing lies beyond the far boundary
     if axes is None:
         fig = Figure(figsize=figsize, layout="constrained")
         ax_h, ax_r = fig.subplots(2, 1, sharex=True)

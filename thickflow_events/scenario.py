@@ -52,10 +52,9 @@ def pile_points(model, pile):
     if pts[-1][0] != 0:
         raise ValueError(f"the last pile point must be at the wall x = 0 (got x = {pts[-1][0]}); "
                          f"add a point (0, h)")
-    tol = 0 if model.exact else 1e-9 * model.theta_f     # float input: rounding is not a slope
     for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
         slope = (hb - ha) / (xb - xa)
-        if slope > model.theta_f + tol:
+        if model.policy.positive(slope - model.theta_f, "slope", model.theta_f):
             raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
                              f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope")
     return [(x, h, h) for x, h in pts]
@@ -117,7 +116,8 @@ def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
 
 
 def far_boundary(model, far, pile_pts):
-    """Check the far boundary; return None or ``(kind, x, edge_height)`` with kind 'edge' or 'closed'.
+    """Check the far boundary; return None or its owner (``boundaries.OpenEdgeBoundary`` or
+    ``boundaries.ClosedWallBoundary``) at x with the pile's height there.
 
     ``at`` must be < 0 and not right of any pile point; an open edge's height is the pile's height
     there (giving another one is refused).
@@ -125,9 +125,11 @@ def far_boundary(model, far, pile_pts):
     >>> from fractions import Fraction
     >>> from thickflow_events import ThickFlow, OpenEdge
     >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
-    >>> far_boundary(m, OpenEdge(at=-10), [(Fraction(0), Fraction(0), Fraction(0))])
-    ('edge', Fraction(-10, 1), Fraction(0, 1))
+    >>> b = far_boundary(m, OpenEdge(at=-10), [(Fraction(0), Fraction(0), Fraction(0))])
+    >>> type(b).__name__, b.at, b.height
+    ('OpenEdgeBoundary', Fraction(-10, 1), Fraction(0, 1))
     """
+    from .boundaries import ClosedWallBoundary, OpenEdgeBoundary
     from .far import ClosedWall, OpenEdge
     if far is None:
         return None
@@ -149,10 +151,10 @@ def far_boundary(model, far, pile_pts):
     if x < first_x:
         height = first_h
     if isinstance(far, ClosedWall):
-        return ("closed", x, height)
+        return ClosedWallBoundary(x, height, model.zero)
     if far.height is not None:
         given = model.number(far.height, "OpenEdge height")
         if given != height:
             raise ValueError(f"OpenEdge height = {given} differs from the pile's height {height} at x = {x}; "
                              f"leave height out, or give a pile with that height there")
-    return ("edge", x, height)
+    return OpenEdgeBoundary(x, height, model.zero)

@@ -61,6 +61,12 @@ class StaticProfile:
             return self.floor - self.floor
         return (self.left[i] - self.right[i - 1]) / (xs[i] - xs[i - 1])
 
+    def breaks_around(self, x) -> list:
+        """The breakpoints on either side of x (at most two), for snapping to one. O(log n)."""
+        xs = self.xs
+        i = bisect_right(xs, x)
+        return xs[max(i - 1, 0):i + 1]
+
     def break_below(self, x):
         """The largest breakpoint strictly left of x, or None. O(log n)."""
         i = bisect_left(self.xs, x)

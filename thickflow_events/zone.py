@@ -1,264 +1,246 @@
-"""The pieces of a rolling zone: its two characteristic families and its boundaries.
+"""A rolling zone: its two families, its two edges, and the events of its interior.
 
-These are bookkeeping structures only; the physics that moves them is in ``laws.py`` and the
-engine that drives them is in ``engine.py``.
+A zone is an interval where grains roll (r > 0). Its lower edge is a front or a far boundary, its
+upper edge the inflow wall or a tail (``boundaries.py``). Its state inside is held by two
+families of characteristics (``family.py``): the uphill invariant w with ``h = w + v_u theta_f t``
+and the downhill invariant u with ``R = r + k h = u - c t`` (MODEL.md 2).
 
-A family of characteristics (MODEL.md section 2) is stored as a piecewise-linear invariant of its
-own characteristic coordinate ``q = x - speed * t``: ``w(q)`` for the uphill family (speed +v_u),
-``u(q)`` for the downhill family (speed -v). Segments and breaks are kept in ascending q, which is
-ascending x, so index 0 is the zone's lower end (the front) and index -1 its upper end (the wall or
-a tail). A break's position is ``x = q + speed * t``: computed, never accumulated.
+The zone owns two certificates of its interior: *freezing* (its two edges meet, MODEL.md 3.3) and
+*detachment* (r reaches 0 at a break inside it, MODEL.md 3.4). It fires them itself.
+
+>>> from fractions import Fraction
+>>> import thickflow_events as tfe
+>>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, fast=False)
+>>> z = sim.state.zones[0]
+>>> z.interval(sim.time), z.edge_state(sim.model, -1, sim.time)      # x, h, h_x, R_x, r at the wall
+((Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(0, 1), Fraction(5, 13), Fraction(115, 169), Fraction(1, 1)))
+>>> z.certificate(sim.state, sim.time) is None                       # no break yet: nothing inside
+True
 """
 
 from __future__ import annotations
 
-from bisect import bisect_left, bisect_right
-from collections import deque
-from dataclasses import dataclass
-from typing import Any
+from . import laws
+from .boundaries import Front, Tail
+from .errors import UnsupportedRegimeError
+from .events import EventKind, Fired, Regime
+from .kinematics import decay_time
 
-__all__ = ["Family", "Boundary", "Zone", "BreakPath", "BoundaryPath"]
-
-
-@dataclass(frozen=True, slots=True)
-class BreakPath:
-    """The straight path of one break: from (t0, x0) to (t1, x1).
-
-    ``family`` is ``'uphill'`` or ``'downhill'``; ``absorbed`` is False for a break still in flight
-    (its path ends at the current time).
-    """
-
-    family: str
-    t0: Any
-    x0: Any
-    t1: Any
-    x1: Any
-    absorbed: bool
-
-
-@dataclass(frozen=True, slots=True)
-class BoundaryPath:
-    """The path of one boundary as a polyline of exact ``(t, x)`` vertices.
-
-    ``kind`` is ``'front'``, ``'tail'`` or ``'wall'``. The boundary moves straight between vertices;
-    the last vertex is the current time, or the time the boundary vanished.
-    """
-
-    kind: str
-    points: tuple
-
-
-class Family:
-    """One family of characteristics in a zone: segments ``(slope, intercept)`` of the invariant in q.
-
-    ``breaks[i]`` is the coordinate q between ``segments[i]`` and ``segments[i + 1]``. When
-    ``ended`` is a list, ``born[i]`` holds the (t, x) where break i was emitted and ``ended``
-    collects finished ``BreakPath`` records.
-
-    >>> from fractions import Fraction as F
-    >>> up = Family("uphill", F(1))               # speed v_u = 1
-    >>> up.start(F(1, 2), F(0), F(0))             # w(q) = q / 2
-    >>> up.emit_lower(F(-3), F(1, 4), up.value(0, F(-3)), F(0), F(-3))
-    True
-    >>> list(up.breaks), up.x_of(up.breaks[0], F(2)), up.value(0, F(-4))
-    ([Fraction(-3, 1)], Fraction(-1, 1), Fraction(-7, 4))
-    """
-
-    __slots__ = ("name", "speed", "segments", "breaks", "born", "ended")
-
-    def __init__(self, name: str, speed, ended: list | None = None):
-        self.name = name
-        self.speed = speed
-        self.segments = deque()
-        self.breaks = deque()
-        self.ended = ended
-        self.born = deque() if ended is not None else None
-
-    # --- positions -----------------------------------------------------------------------------
-
-    def x_of(self, q, t):
-        """Position at time t of the characteristic with coordinate q."""
-        return q + self.speed * t
-
-    def q_of(self, x, t):
-        """Coordinate of the characteristic through x at time t."""
-        return x - self.speed * t
-
-    # --- values --------------------------------------------------------------------------------
-
-    def value(self, index: int, q):
-        """The invariant on segment ``index`` at coordinate q."""
-        slope, b = self.segments[index]
-        return b + slope * q
-
-    def slope(self, index: int):
-        return self.segments[index][0]
-
-    def index_left(self, q) -> int:
-        """Index of the segment just below coordinate q (the left one at a break). O(log n)."""
-        return bisect_left(self.breaks, q)
-
-    def index_right(self, q) -> int:
-        """Index of the segment just above coordinate q (the right one at a break). O(log n)."""
-        return bisect_right(self.breaks, q)
-
-    # --- emission and absorption ---------------------------------------------------------------
-
-    def start(self, slope, q, value) -> None:
-        """Give an empty family its first segment, through ``value`` at q."""
-        self.segments.append((slope, value - slope * q))
-
-    def emit_lower(self, q, slope, value, t, x) -> bool:
-        """A boundary at the lower end emits a segment starting at q.
-
-        Returns True when the breaks changed: a new one, or one replaced or merged away because it
-        was emitted at this same coordinate (a zero-width segment).
-        """
-        return self._emit(0, q, slope, value, t, x)
-
-    def emit_upper(self, q, slope, value, t, x) -> bool:
-        """A boundary at the upper end emits a segment starting at q (see ``emit_lower``)."""
-        return self._emit(-1, q, slope, value, t, x)
-
-    def _emit(self, end, q, slope, value, t, x) -> bool:
-        seg = (slope, value - slope * q)
-        segs, brks = self.segments, self.breaks
-        if segs[end] == seg:
-            return False
-        if brks and brks[end] == q:
-            # the end segment has zero width: replace it, and merge if it now equals its neighbour
-            neighbour = segs[1] if end == 0 else segs[-2]
-            self._pop(end)
-            if neighbour == seg:
-                self._close(end, t, x, absorbed=False)
-                return True
-            self._push(end, seg)
-            return True
-        if end == 0:
-            segs.appendleft(seg)
-            brks.appendleft(q)
-            if self.born is not None:
-                self.born.appendleft((t, x))
-        else:
-            segs.append(seg)
-            brks.append(q)
-            if self.born is not None:
-                self.born.append((t, x))
-        return True
-
-    def _pop(self, end):
-        self.segments.popleft() if end == 0 else self.segments.pop()
-
-    def _push(self, end, seg):
-        self.segments.appendleft(seg) if end == 0 else self.segments.append(seg)
-
-    def _close(self, end, t, x, absorbed=True):
-        """Remove the break at the given end and record its path."""
-        q = self.breaks.popleft() if end == 0 else self.breaks.pop()
-        if self.born is not None:
-            t0, x0 = self.born.popleft() if end == 0 else self.born.pop()
-            if t0 != t:
-                self.ended.append(BreakPath(self.name, t0, x0, t, x, absorbed))
-        return q
-
-    def absorb_lower(self, t, x):
-        """The lowest break reached the lower boundary: drop the lowest segment."""
-        self.segments.popleft()
-        return self._close(0, t, x)
-
-    def absorb_upper(self, t, x):
-        """The highest break reached the upper boundary: drop the highest segment."""
-        self.segments.pop()
-        return self._close(-1, t, x)
-
-    def close_all(self, t) -> None:
-        """The zone is gone: every break in flight ends now."""
-        while self.breaks:
-            q = self.breaks[-1]
-            self.segments.pop()
-            self._close(-1, t, self.x_of(q, t))
-
-    def split(self, q, t, ended, tol=0) -> "Family":
-        """Cut the family at coordinate q; keep the part below and return the part above.
-
-        A break at q (within ``tol``, for rounding in float mode) ends there. The segment that
-        contains q goes to both parts.
-        """
-        upper = Family(self.name, self.speed, ended)
-        lo = bisect_left(self.breaks, q - tol)
-        hi = bisect_right(self.breaks, q + tol)
-        brks, segs = list(self.breaks), list(self.segments)
-        born = list(self.born) if self.born is not None else None
-        if born is not None:
-            for k in range(lo, hi):
-                t0, x0 = born[k]
-                if t0 != t:
-                    ended.append(BreakPath(self.name, t0, x0, t, self.x_of(q, t), True))
-        self.breaks, self.segments = deque(brks[:lo]), deque(segs[:lo + 1])
-        upper.breaks, upper.segments = deque(brks[hi:]), deque(segs[hi:])
-        if born is not None:
-            self.born, upper.born = deque(born[:lo]), deque(born[hi:])
-        return upper
-
-    def paths_in_flight(self, t) -> list:
-        """BreakPath records for the breaks still in flight, ending at t."""
-        if self.born is None:
-            return []
-        return [BreakPath(self.name, t0, x0, t, self.x_of(q, t), False)
-                for (t0, x0), q in zip(self.born, self.breaks)]
-
-
-class Boundary:
-    """An edge of a zone: the inflow wall, a front (lower edge) or a tail (upper edge).
-
-    It is anchored at ``(x0, t0)`` and moves at ``speed``. ``regime`` is ``'A'`` or ``'B'`` for a
-    front or a tail, ``'R'`` for a retreating front and None for the wall. ``trail`` is
-    ``(x, h, slope)`` for a boundary that leaves static ground behind it (a tail or a retreating
-    front): the static surface since the anchor is the line through (x, h) with that slope.
-    ``version`` invalidates its queued events. ``path`` collects (t, x) vertices when tracking.
-    ``zone`` is the zone it bounds (None for the wall while nothing rolls there). ``ahead`` is the
-    static slope an advancing front's motion was set with.
-    """
-
-    __slots__ = ("kind", "regime", "x0", "t0", "speed", "trail", "version", "path", "zone", "ahead")
-
-    def __init__(self, kind: str, regime, x0, t0, speed, track: bool = False):
-        self.zone = None
-        self.ahead = None
-        self.kind = kind
-        self.regime = regime
-        self.x0, self.t0, self.speed = x0, t0, speed
-        self.trail = None
-        self.version = 0
-        self.path = [(t0, x0)] if track else None
-
-    def x(self, t):
-        """Position at time t."""
-        return self.x0 + self.speed * (t - self.t0)
-
-    def anchor(self, x, t, speed) -> None:
-        """Re-anchor at (x, t) with a new speed, recording a vertex of the path."""
-        if self.path is not None and (self.path[-1][0] != t):
-            self.path.append((t, x))
-        self.x0, self.t0, self.speed = x, t, speed
-
-    def trail_height(self, x):
-        """Height of the static surface this boundary has laid at x (on its pending trail)."""
-        tx, th, slope = self.trail
-        return th + slope * (x - tx)
+__all__ = ["Zone"]
 
 
 class Zone:
-    """A rolling zone: its two families and its two boundaries. It owns its interior events.
+    """A rolling zone: families ``up`` and ``down``, edges ``lower`` and ``upper``.
 
-    ``split_at`` is the place of the detachment it has scheduled, if any.
+    ``split_at`` is the place of the detachment its certificate found, if any.
     """
 
     __slots__ = ("up", "down", "lower", "upper", "version", "split_at")
 
-    def __init__(self, up: Family, down: Family, lower: Boundary, upper: Boundary):
-        self.up, self.down, self.lower, self.upper = up, down, lower, upper
-        lower.zone = self
-        upper.zone = self
+    def __init__(self, up, down, lower, upper):
+        self.up, self.down = up, down
         self.version = 0
         self.split_at = None
+        self.lower = self.upper = None
+        self.set_lower(lower)
+        self.set_upper(upper)
+
+    def set_lower(self, edge) -> None:
+        """Make ``edge`` the zone's lower edge."""
+        self.lower = edge
+        edge.zone = self
+
+    def set_upper(self, edge) -> None:
+        """Make ``edge`` the zone's upper edge."""
+        self.upper = edge
+        edge.zone = self
+
+    # --- reading the state ---------------------------------------------------------------------
+
+    def h_at(self, model, x, t, index):
+        """h at x from the uphill segment ``index``."""
+        up = self.up
+        return laws.height_from_invariant(model, up.value(index, up.q_of(x, t)), t)
+
+    def R_at(self, model, x, t, index):
+        """R = r + k h at x from the downhill segment ``index``."""
+        down = self.down
+        return laws.downhill_value(model, down.value(index, down.q_of(x, t)), t)
+
+    def edge_state(self, model, end, t):
+        """``(x, h, h_x, R_x, r)`` on the zone's side of its lower (end=0) or upper (end=-1) edge."""
+        b = self.lower if end == 0 else self.upper
+        x = b.x(t)
+        h = self.h_at(model, x, t, end)
+        R = self.R_at(model, x, t, end)
+        return x, h, self.up.slope(end), self.down.slope(end), laws.rolling_thickness(model, R, h)
+
+    def interval(self, t):
+        """``(x_low, x_high)`` now."""
+        return self.lower.x(t), self.upper.x(t)
+
+    def where(self, t):
+        """The place this owner's events are reported at: the lower edge."""
+        return self.lower.x(t)
+
+    # --- the interior certificate --------------------------------------------------------------
+
+    def certificate(self, state, t):
+        """``(time, kind)`` of the zone's next interior event (freezing or detachment), or None."""
+        lo, hi = self.lower, self.upper
+        best = None
+        self.split_at = None
+        if lo.speed > hi.speed:
+            x_lo, x_hi = self.interval(t)
+            best = (t + (x_hi - x_lo) / (lo.speed - hi.speed), EventKind.ZONE_FROZEN)
+        if self.up.breaks or self.down.breaks:
+            found = self._first_zero(state, t)
+            if found is not None and (best is None or found[0] < best[0]):
+                best = (found[0], EventKind.DETACHMENT)
+                self.split_at = found[1]
+        steady = self.lower.steady_certificate(state, t)
+        if steady is not None and (best is None or steady[0] < best[0]):
+            best = steady
+        return best
+
+    def _first_zero(self, state, t):
+        """The first time r reaches 0 at a break inside the zone, following every crossing exactly.
+
+        Between crossings r at a break changes linearly: at a downhill break at
+        ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (MODEL.md 2).
+        A zero reached only when the break meets an edge of the zone does not count.
+        Returns ``(time, x)`` or None; x is ``("step", x)`` when a crossing of a step of h drops r
+        below 0 at once. Runtime complexity: O(n_u n_d).
+        """
+        m = state.model
+        pol = state.policy
+        up, down = self.up, self.down
+        lo, hi = self.lower, self.upper
+        xl, xh = self.interval(t)
+        uq = list(up.breaks)
+        dq = list(down.breaks)
+        ux = [up.x_of(q, t) for q in uq]
+        dx = [down.x_of(q, t) for q in dq]
+        gap = up.speed - down.speed                           # closing speed v_u + v
+        h_jump = [up.jump(i) for i in range(len(uq))]
+        R_jump = [down.jump(j) for j in range(len(dq))]
+        best = None
+
+        def leave(x, speed):
+            """When a characteristic at x with this speed meets an edge that comes toward it."""
+            out = None
+            if lo.speed > speed:
+                out = t + (x - xl) / (lo.speed - speed)
+            if hi.speed < speed:
+                when = t + (xh - x) / (speed - hi.speed)
+                out = when if out is None or when < out else out
+            return out
+
+        for j, (q, x) in enumerate(zip(dq, dx)):
+            i = up.index_left(up.q_of(x, t))
+            h = self.h_at(m, x, t, i)
+            r = laws.rolling_thickness(m, min(self.R_at(m, x, t, j), self.R_at(m, x, t, j + 1)), h)
+            pieces = ((laws.rolling_rate_on_downhill(m, up.slope(n)),
+                       t + (x - ux[n - 1]) / gap if n > 0 else None,
+                       laws.rolling_jump_across_step(m, -h_jump[n - 1]) if n > 0 else None)
+                      for n in range(i, -1, -1))
+            found = self._zero_along(pol, t, r, pieces, leave(x, down.speed), best and best[0])
+            if found is not None:
+                best = (found[0], q, down, found[1])
+        for i, (q, x) in enumerate(zip(uq, ux)):
+            j = down.index_right(down.q_of(x, t))
+            r = laws.rolling_thickness(m, self.R_at(m, x, t, j), self.h_at(m, x, t, i))
+            pieces = ((laws.rolling_rate_on_uphill(m, down.slope(n)),
+                       t + (dx[n] - x) / gap if n < len(dx) else None,
+                       R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
+            found = self._zero_along(pol, t, r, pieces, leave(x, up.speed), best and best[0])
+            if found is not None:
+                best = (found[0], q, up, found[1])
+        if best is None:
+            return None
+        hit, q, fam, how = best
+        x = fam.x_of(q, hit)
+        return hit, (x if how is None else ("step", x))
+
+    @staticmethod
+    def _zero_along(pol, t, r, pieces, end, bound):
+        """Follow r along one break from time t; return (time, how) of its first zero, or None.
+
+        ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
+        crossing (None: none before the break leaves) and the jump of r there. ``end`` is when the
+        break meets an edge of its zone (a zero then does not count); ``bound`` is the earliest zero
+        already found elsewhere. ``how`` is None, or "step" when a crossing drops r below 0 at once.
+        """
+        tc = t
+        for rate, nxt, jump in pieces:
+            crossing = nxt is not None and (end is None or nxt < end)
+            stop = nxt if crossing else end
+            hit = decay_time(tc, r, rate)
+            if hit is not None and (stop is None or hit <= stop) and (end is None or hit < end - pol.slack("t", end)):
+                return None if bound is not None and hit >= bound else (hit, None)
+            if not crossing or (bound is not None and stop >= bound):
+                return None
+            r += rate * (stop - tc) + jump
+            tc = stop
+            if pol.negative(r, "r", r):
+                return None if bound is not None and tc >= bound else (tc, "step")
+        return None
+
+    # --- firing --------------------------------------------------------------------------------
+
+    def fire(self, state, kind, t):
+        """Handle the zone's own event of ``kind`` at t; return the ``Fired`` record."""
+        if kind is EventKind.ZONE_FROZEN:
+            return self._freeze(state, t)
+        if kind is EventKind.DETACHMENT:
+            return self._detach(state, t)
+        return self.lower.fire(state, kind, t)          # a certificate its lower edge added
+
+    def _detach(self, state, t):
+        """r reached 0 inside the zone: split it into a zone with a tail and one with a front (MODEL.md 3.4)."""
+        m = state.model
+        pol = state.policy
+        x = self.split_at
+        if isinstance(x, tuple):
+            raise UnsupportedRegimeError(
+                law="detachment (MODEL.md 3.4, 3.5)", x=x[1],
+                detail="a break crosses a step of h reflected by the closed wall and r would drop below "
+                       "0 at once; the laws cover a zero of r that is reached continuously")
+        qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
+        upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
+        upper_down = self.down.split(qd, t, state.paths.ended_breaks, pol.slack("x", qd))
+        old_upper = self.upper
+        zero = m.zero
+        front = Front(Regime.B, x, t, zero, state.paths.track)
+        tail = Tail(Regime.B, x, t, zero, state.paths.track)
+        new = state.new_zone(upper_up, upper_down, front, old_upper)
+        self.set_upper(tail)
+        state.insert_zone_above(self, new)
+        _, h, _, _, r_below = self.edge_state(m, -1, t)
+        tail.regime = Regime.A if pol.positive(r_below, "r", h) else Regime.B
+        touched = tail.settle(state, t)
+        r_above = new.edge_state(m, 0, t)[4]
+        front.regime = Regime.A if pol.positive(r_above, "r", h) else Regime.B
+        emitted, more = front.settle(state, t)
+        return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self])
+
+    def _freeze(self, state, t):
+        """The edges of the zone met: it vanishes, and everything it covered is static (MODEL.md 3.3)."""
+        m = state.model
+        x = self.lower.x(t)
+        self.upper.refuse_freezing(state, t)
+        h = self.h_at(m, x, t, 0)
+        below = state.below(self)
+        self.lower.before_freezing(state, t)
+        if below is not None:
+            state.clip_trail(below.upper, min(self.lower.x0, x))
+        for b in (self.lower, self.upper):
+            state.commit_trail(b, x, h, t)
+        self.up.close_all(t)
+        self.down.close_all(t)
+        above = state.above(self)
+        state.remove_zone(self)
+        for b in (self.lower, self.upper):
+            b.detach_from_zone(state, t)
+        touched = [above.lower] if above is not None else []
+        return Fired(EventKind.ZONE_FROZEN, x, None, touched, gone=(self, self.lower, self.upper))

@@ -1,0 +1,654 @@
+"""The boundary owners: the inflow wall, fronts, tails, the open edge and the closed wall.
+
+Each boundary of a rolling zone is an object that holds its own state (its anchor (x0, t0), its
+speed, its regime, the trail of static ground it lays), computes its own *certificate* (the time
+and kind of its next event) and handles its own events (``fire``). Every formula it uses comes
+from ``laws.py``; motion (x = x0 + s (t - t0), meeting times) from ``kinematics.py``.
+
+=========================  ====================  ================================================
+kind                       owner                 what happens
+=========================  ====================  ================================================
+``zone_frozen``            ``Zone``              the two edges of a zone meet (MODEL.md 3.3)
+``pouring_stopped``        ``InflowSchedule``    r0 reaches 0: the wall's zone gets a tail (3.3)
+``pouring_started``        ``InflowSchedule``    r0 jumps up from 0: a zone is born at the wall
+``inflow_change``          ``InflowSchedule``    r0 jumps or changes slope: the wall emits (3.1)
+``uphill_at_wall``         ``InflowWall``        an uphill break reaches the wall (3.1)
+``uphill_at_tail``         ``Tail``              an uphill break reaches a tail (3.3)
+``downhill_at_tail``       ``Tail``              a regime-B tail overtakes a downhill break (3.3)
+``tail_A_to_B``            ``Tail``              the jump below a regime-A tail reaches 0 (3.3)
+``detachment``             ``Zone``              r reaches 0 inside a zone, which splits (3.4)
+``downhill_at_front``      ``Front``             a downhill break or jump reaches a front (3.2)
+``uphill_at_front``        ``Front``             a retreating front overtakes an uphill break (3.2)
+``front_at_static_break``  ``Front``             a front reaches a break of the static ground (3.2)
+``front_A_to_B``           ``Front``             the jump behind a regime-A front reaches 0 (3.2)
+``front_at_edge``          ``Front``             a front reaches the open edge (3.5)
+``front_at_closed_wall``   ``Front``             a front reaches the closed wall (3.5)
+``downhill_at_edge``       ``OpenEdgeBoundary``  a downhill break leaves over the edge (3.5)
+``downhill_at_closed_wall`` ``ClosedWallBoundary`` a downhill break is reflected (3.5)
+``steady_state``           ``OpenEdgeBoundary``  the pile on a table reaches its steady state (3.5)
+=========================  ====================  ================================================
+
+``fire(state, kind, t)`` returns a ``Fired`` record naming the owners whose certificates may have
+changed; the loop recomputes exactly those.
+
+One event, followed through its owner:
+
+>>> from fractions import Fraction
+>>> import thickflow_events as tfe
+>>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, fast=False)
+>>> front = sim.state.zones[0].lower
+>>> type(front).__name__, front.regime, front.speed
+('Front', <Regime.A: 'A'>, Fraction(-3, 10))
+>>> front.certificate(sim.state, sim.time)           # its jump r- reaches 0 at t_1
+(Fraction(26, 3), <EventKind.FRONT_A_TO_B: 'front_A_to_B'>)
+>>> sim.step().kind, front.regime, front.speed
+(<EventKind.FRONT_A_TO_B: 'front_A_to_B'>, <Regime.B: 'B'>, Fraction(-3, 23))
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+
+from . import laws
+from .errors import UnsupportedRegimeError
+from .events import EventKind, Fired, Regime
+from .kinematics import anchored, decay_time, meeting_time
+
+__all__ = ["Boundary", "InflowWall", "Front", "Tail", "OpenEdgeBoundary", "ClosedWallBoundary",
+           "InflowSchedule", "RAMP_FROM_ZERO"]
+
+K = EventKind
+
+RAMP_FROM_ZERO = UnsupportedRegimeError(
+    law="birth of a zone at the wall (MODEL.md 3.3)",
+    detail="the inflow ramps up continuously from 0; the laws give a front born in regime A by a "
+           "jump of r0 only: start the pouring with a jump")
+
+
+def _earlier(a, b, policy):
+    """The earlier of two (time, kind) candidates; at equal times (within rounding) the first one."""
+    return b if a is None or b[0] < a[0] - policy.slack("t", b[0]) else a
+
+
+def _meet(boundary, t, q, family, policy):
+    """When the boundary meets the characteristic of coordinate q of ``family`` (None if never)."""
+    x = boundary.x(t)
+    return meeting_time(x, boundary.speed, family.x_of(q, t), family.speed, t, policy.slack("t", t))
+
+
+def _carries_step(state, up, end):
+    """True when the uphill break at this end of the family is a step in h (a jump of w)."""
+    if not up.breaks:
+        return False
+    i = 0 if end == 0 else len(up.breaks) - 1
+    jump = up.jump(i)
+    return state.policy.positive(abs(jump), "r", up.value(i, up.breaks[i]))
+
+
+def _refuse_step(state, z, end, where):
+    if _carries_step(state, z.up, end):
+        raise UnsupportedRegimeError(
+            law=f"{where} (MODEL.md 3.3, 3.5)",
+            detail="a step in h reflected by the closed wall reaches it; the laws cover continuous h there")
+
+
+class Boundary:
+    """An edge of a rolling zone, anchored at (x0, t0) and moving at ``speed``.
+
+    ``zone`` is the zone it bounds; ``trail`` is ``(x, h, slope)`` for a boundary that lays static
+    ground behind it (a tail or a retreating front): the surface since the anchor is the line
+    through (x, h) with that slope. ``version`` invalidates its queued entries; ``path`` collects
+    (t, x) vertices when the run keeps its history.
+    """
+
+    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail")
+
+    #: the kind of path it leaves in ``boundary_paths()``
+    path_kind = ""
+    #: its regime (fronts and tails only)
+    regime = None
+
+    def __init__(self, x0, t0, speed, track: bool = False):
+        self.zone = None
+        self.x0, self.t0, self.speed = x0, t0, speed
+        self.version = 0
+        self.path = [(t0, x0)] if track else None
+        self.trail = None
+
+    def x(self, t):
+        """Position at time t."""
+        return anchored(self.x0, self.t0, self.speed, t)
+
+    def where(self, t):
+        """Where this owner's events happen at time t."""
+        return self.x(t)
+
+    def anchor(self, x, t, speed) -> None:
+        """Re-anchor at (x, t) with a new speed, recording a vertex of the path."""
+        if self.path is not None and self.path[-1][0] != t:
+            self.path.append((t, x))
+        self.x0, self.t0, self.speed = x, t, speed
+
+    def trail_height(self, x):
+        """Height of the static surface this boundary has laid at x (on its pending trail)."""
+        tx, th, slope = self.trail
+        return th + slope * (x - tx)
+
+    # --- hooks the zone calls; the defaults do nothing ------------------------------------------
+
+    def refuse_freezing(self, state, t) -> None:
+        """Raise if the zone may not freeze against this edge now."""
+
+    def before_freezing(self, state, t) -> None:
+        """Settle what depends on the zone just before it freezes."""
+
+    def detach_from_zone(self, state, t) -> None:
+        """The zone is gone: close this edge's path."""
+        state.paths.close(self, t)
+
+    def law_speed(self, state, t):
+        """The speed the laws give this boundary now (a wall or an edge stands still)."""
+        return state.model.zero
+
+    def steady_certificate(self, state, t):
+        """A certificate this lower edge adds to its zone's interior ones (None by default)."""
+        return None
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        """Assert this edge's law on the zone's side: ``r`` and ``h`` there, ``tol`` the allowance of r."""
+
+
+class InflowWall(Boundary):
+    """The inflow wall at x = 0, where r(0, t) = r0(t) (MODEL.md 3.1). It emits downhill slopes."""
+
+    __slots__ = ()
+    path_kind = "wall"
+
+    def emit(self, state, t, jump=False):
+        """Read the arriving uphill slope and emit the downhill slope of the wall law (MODEL.md 3.1).
+
+        Returns ``(emitted, touched)``: the emitted slope when it changed (a new downhill break),
+        else None, and the owners whose certificates that changed.
+        """
+        m = state.model
+        z = self.zone
+        down = z.down
+        R_x = laws.wall_emitted_slope(m, z.up.slope(-1), state.inflow.slope(t))
+        if not jump and state.policy.same_slope(R_x, down.slope(-1)):
+            return None, []
+        zero = m.zero
+        value = laws.wall_invariant(m, state.inflow.right(t), z.h_at(m, zero, t, -1), t)
+        touched = []
+        if down.emit_upper(down.q_of(zero, t), R_x, value, t, zero) and len(down.breaks) <= 1:
+            touched.append(z.lower)
+        return R_x, touched
+
+    def certificate(self, state, t):
+        """The next uphill break to reach the wall."""
+        z = self.zone
+        if z is None or not z.up.breaks:
+            return None
+        when = _meet(self, t, z.up.highest, z.up, state.policy)
+        return None if when is None else (when, K.UPHILL_AT_WALL)
+
+    def fire(self, state, kind, t):
+        """An uphill break reached the wall, which emits a downhill break (a jump for a step of h)."""
+        z = self.zone
+        zero = state.model.zero
+        step = _carries_step(state, z.up, -1)
+        z.up.absorb_upper(t, zero)
+        emitted, touched = self.emit(state, t, jump=step)
+        return Fired(K.UPHILL_AT_WALL, zero, emitted, touched + [self, z])
+
+    def refuse_freezing(self, state, t) -> None:
+        r0 = state.inflow.right(t)
+        if r0 > 0:
+            raise UnsupportedRegimeError(law="zone at the inflow wall (MODEL.md 3.1)",
+                                         detail=f"a front reached the wall while r0 = {r0} > 0")
+
+    def detach_from_zone(self, state, t) -> None:
+        self.zone = None
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        r0 = state.inflow.right(t)
+        assert abs(r - r0) <= tol, f"r = {r} at the wall, r0 = {r0}"
+
+
+class Front(Boundary):
+    """The downhill edge of a zone, in regime A, B or retreating (MODEL.md 3.2).
+
+    ``ahead`` is the static slope its motion was set with (None while it retreats).
+    """
+
+    __slots__ = ("regime", "ahead")
+    path_kind = "front"
+
+    def __init__(self, regime, x0, t0, speed, track=False):
+        super().__init__(x0, t0, speed, track)
+        self.regime = regime
+        self.ahead = None
+
+    def settle(self, state, t):
+        """Set the motion from the regime and what arrives; emit what the law gives (MODEL.md 3.2).
+
+        Returns ``(emitted, touched)``: the uphill slope emitted when it changed, else None, and
+        the owners whose certificates may have changed.
+        """
+        m = state.model
+        pol = state.policy
+        z = self.zone
+        if not pol.exact:
+            self._snap_to_break(state, t)
+        x, h, h_x, R_x, r_front = z.edge_state(m, 0, t)
+        below = state.below(z)
+        if below is not None:
+            state.clip_trail(below.upper, min(self.x0, x))
+        state.commit_trail(self, x, h, t)
+        self.regime = laws.front_regime(m, self.regime, r_front, R_x, state.r_slack(h, t))
+        g_val, g_slope, _ = state.static_ahead(below, x)
+        s = laws.front_speed(m, self.regime, h_x, R_x, g_slope)
+        self.anchor(x, t, s)
+        touched = [self, z]
+        emitted = None
+        if self.regime is Regime.RETREAT:
+            self.ahead = None
+            self.trail = (x, h, laws.frozen_slope(m, h_x, s))
+            return emitted, touched
+        self.ahead = g_slope
+        self.trail = None
+        sigma = laws.front_emitted_slope(m, s, g_slope)
+        up = z.up
+        if not pol.same_slope(sigma, up.slope(0)) and up.emit_lower(
+                up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
+            emitted = sigma
+            if len(up.breaks) <= 1:
+                touched.append(z.upper)
+        return emitted, touched
+
+    def law_speed(self, state, t):
+        """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``."""
+        z = self.zone
+        ahead = self.ahead if self.ahead is not None else state.model.zero
+        return laws.front_speed(state.model, self.regime, z.up.slope(0), z.down.slope(0), ahead)
+
+    def _snap_to_break(self, state, t):
+        """Float mode: put a front that is within rounding of a static break exactly on it."""
+        x = self.x(t)
+        cands = state.ground.breaks_around(x)
+        below = state.below(self.zone)
+        if below is not None and below.upper.trail is not None:
+            cands.append(below.upper.trail[0])
+        for xb in cands:
+            if state.policy.same(xb, x, "x"):
+                self.x0, self.t0 = xb, t
+                return
+
+    def certificate(self, state, t):
+        """The front's next event: an arrival, the end of its jump, a static break, the far boundary."""
+        m = state.model
+        pol = state.policy
+        z = self.zone
+        x = self.x(t)
+        below = state.below(z)
+        best = None
+        far = state.far
+        if far is not None and self.speed < 0:
+            best = (meeting_time(x, self.speed, far.at, m.zero, t), far.arrival_kind)
+        g_val, g_slope, nxt = state.static_ahead(below, x)
+        if self.regime is Regime.A:
+            rate = laws.front_regime_A_rate(m, g_slope)
+            when = decay_time(t, z.edge_state(m, 0, t)[4], rate)
+            if when is not None:
+                best = _earlier(best, (when, K.FRONT_A_TO_B), pol)
+        else:
+            if self.regime is not Regime.B:
+                nxt = None
+            if z.down.breaks:
+                when = _meet(self, t, z.down.lowest, z.down, pol)
+                if when is not None:
+                    best = _earlier(best, (when, K.DOWNHILL_AT_FRONT), pol)
+            if self.regime is Regime.RETREAT and z.up.breaks and self.speed > z.up.speed:
+                when = _meet(self, t, z.up.lowest, z.up, pol)
+                if when is not None:
+                    best = _earlier(best, (when, K.UPHILL_AT_FRONT), pol)
+        if self.regime is not Regime.RETREAT:
+            if self.ahead is not None and not pol.same(g_slope, self.ahead, "slope"):
+                best = (t, K.FRONT_AT_STATIC_BREAK)          # it sits on a break it has not yet read
+            elif nxt is not None and self.speed < 0:
+                best = _earlier(best, (meeting_time(x, self.speed, nxt, m.zero, t), K.FRONT_AT_STATIC_BREAK), pol)
+        return best
+
+    def fire(self, state, kind, t):
+        """Handle the front's event of ``kind`` (MODEL.md 3.2, 3.5)."""
+        z = self.zone
+        x = self.x(t)
+        if kind is K.DOWNHILL_AT_FRONT:
+            z.down.absorb_lower(t, x)
+        elif kind is K.UPHILL_AT_FRONT:
+            _refuse_step(state, z, 0, "retreating front")
+            z.up.absorb_lower(t, x)
+        elif kind is K.FRONT_A_TO_B:
+            self.regime = Regime.B
+        elif kind is not K.FRONT_AT_STATIC_BREAK:                 # it reached the far boundary
+            state.paths.close(self, t)
+            return state.far.receive(state, z, t, gone=(self,))
+        emitted, touched = self.settle(state, t)
+        return Fired(kind, x, emitted, touched)
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        if self.regime is Regime.A:
+            assert r >= -tol, f"regime-A front with r- = {r}"
+        else:
+            assert abs(r) <= tol, f"r = {r} at a regime-{self.regime} front"
+
+
+class Tail(Boundary):
+    """The uphill edge of a zone once the pouring has stopped, in regime A or B (MODEL.md 3.3)."""
+
+    __slots__ = ("regime",)
+    path_kind = "tail"
+
+    def __init__(self, regime, x0, t0, speed, track=False):
+        super().__init__(x0, t0, speed, track)
+        self.regime = regime
+
+    def settle(self, state, t):
+        """Set the tail's motion from its regime and what arrives (MODEL.md 3.3); return the touched owners.
+
+        The front of the zone above reads this tail's trail as its ground, so it is touched too.
+        """
+        m = state.model
+        z = self.zone
+        x, h, h_x, R_x, r_minus = z.edge_state(m, -1, t)
+        state.commit_trail(self, x, h, t)
+        self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
+        s = laws.tail_speed(m, self.regime, h_x, R_x)
+        self.anchor(x, t, s)
+        self.trail = (x, h, laws.frozen_slope(m, h_x, s))
+        touched = [self, z]
+        above = state.above(z)
+        if above is not None:
+            touched.append(above.lower)
+        return touched
+
+    def law_speed(self, state, t):
+        """The speed the laws give this tail now, from its regime and its zone's slopes."""
+        z = self.zone
+        return laws.tail_speed(state.model, self.regime, z.up.slope(-1), z.down.slope(-1))
+
+    def certificate(self, state, t):
+        """The tail's next event: an arrival from either family, or the end of its jump."""
+        m = state.model
+        pol = state.policy
+        z = self.zone
+        best = None
+        if z.up.breaks:
+            when = _meet(self, t, z.up.highest, z.up, pol)
+            if when is not None:
+                best = (when, K.UPHILL_AT_TAIL)
+        if self.regime is Regime.B and z.down.breaks:
+            when = _meet(self, t, z.down.highest, z.down, pol)
+            if when is not None:
+                best = _earlier(best, (when, K.DOWNHILL_AT_TAIL), pol)
+        if self.regime is Regime.A:
+            _, _, h_x, _, r_minus = z.edge_state(m, -1, t)
+            when = decay_time(t, r_minus, laws.tail_regime_A_rate(m, h_x))
+            if when is not None:
+                best = _earlier(best, (when, K.TAIL_A_TO_B), pol)
+        return best
+
+    def fire(self, state, kind, t):
+        """Handle the tail's event of ``kind`` (MODEL.md 3.3)."""
+        z = self.zone
+        x = self.x(t)
+        if kind is K.UPHILL_AT_TAIL:
+            _refuse_step(state, z, -1, "tail")
+            z.up.absorb_upper(t, x)
+        elif kind is K.DOWNHILL_AT_TAIL:
+            z.down.absorb_upper(t, x)
+        else:
+            self.regime = Regime.B
+        return Fired(kind, x, None, self.settle(state, t))
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        if self.regime is Regime.B:
+            assert abs(r) <= tol, f"r = {r} at a regime-B tail"
+        else:
+            assert r >= -tol, f"regime-A tail with r- = {r}"
+
+
+class _FarBoundary(Boundary):
+    """A far boundary at x = ``at`` (MODEL.md 3.5): one object for the run, the lower edge of the
+    lowest zone whenever a zone reaches it."""
+
+    __slots__ = ("at", "height")
+    arrival_kind = None
+    downhill_kind = None
+
+    def __init__(self, at, height, zero):
+        super().__init__(at, zero, zero)
+        self.at, self.height = at, height
+
+    def receive(self, state, z, t, gone=()):
+        """A front reached this boundary: the zone ends here now."""
+        self.x0, self.t0, self.speed = self.at, t, state.model.zero
+        self.path = [(t, self.at)] if state.paths.track else None
+        z.set_lower(self)
+        emitted, touched, more_gone = self.settle(state, t)
+        return Fired(self.arrival_kind, self.at, emitted, touched, gone=tuple(gone) + more_gone)
+
+    def _emit(self, state, t, slope, h):
+        z = self.zone
+        m = state.model
+        up = z.up
+        x = self.at
+        touched = [self, z]
+        emitted = None
+        if up.emit_lower(up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x):
+            emitted = slope
+            if len(up.breaks) <= 1:
+                touched.append(z.upper)
+        return emitted, touched
+
+    def certificate(self, state, t):
+        """The next downhill break to reach this boundary."""
+        z = self.zone
+        if z is None or not z.down.breaks:
+            return None
+        when = _meet(self, t, z.down.lowest, z.down, state.policy)
+        return None if when is None else (when, self.downhill_kind)
+
+    def cell_period(self, model):
+        """The period of the exact solution once one zone spans the cell (None: not a cell)."""
+        return None
+
+    def outflow(self, state, t):
+        """Mass that has left over this boundary by t."""
+        return state.model.zero
+
+    def outflow_rate(self, state, t):
+        """The flux over this boundary now."""
+        return state.model.zero
+
+    def bank(self, state, t) -> None:
+        """Bank what passed this boundary up to t (nothing passes by default)."""
+
+    def detach_from_zone(self, state, t) -> None:
+        state.paths.close(self, t)
+        self.zone = None
+
+    def fire(self, state, kind, t):
+        """A downhill break reached this boundary: absorb it and emit afresh."""
+        z = self.zone
+        self.bank(state, t)
+        z.down.absorb_lower(t, self.at)
+        emitted, touched, gone = self.settle(state, t)
+        return Fired(kind, self.at, emitted, touched, gone=gone)
+
+
+class OpenEdgeBoundary(_FarBoundary):
+    """The open edge of a table: grains fall off, the static height stays fixed (MODEL.md 3.5).
+
+    It banks the mass spilled: ``done`` up to ``since``, and r at the edge at ``since``.
+    """
+
+    __slots__ = ("done", "since", "r_since", "steady")
+    path_kind = "edge"
+    arrival_kind = K.FRONT_AT_EDGE
+    downhill_kind = K.DOWNHILL_AT_EDGE
+
+    def __init__(self, at, height, zero):
+        super().__init__(at, height, zero)
+        self.done, self.since, self.r_since, self.steady = zero, None, zero, False
+
+    def edge_r(self, state, t):
+        """r at the edge now, on the zone's side."""
+        m = state.model
+        return laws.rolling_thickness(m, self.zone.R_at(m, self.at, t, 0), self.height)
+
+    def settle(self, state, t):
+        """Emit the uphill slope theta_f (the height stays fixed) and start banking the spill."""
+        self.since, self.r_since = t, self.edge_r(state, t)
+        emitted, touched = self._emit(state, t, laws.open_edge_emitted_slope(state.model), self.height)
+        return emitted, touched, ()
+
+    def _since(self, state, t):
+        """What spilled since the last edge event: v times the integral of r(-L), linear in t."""
+        if self.since is None:
+            return state.model.zero
+        return laws.edge_flux(state.model, (self.r_since + self.edge_r(state, t)) * (t - self.since) / 2)
+
+    def bank(self, state, t) -> None:
+        """Bank the mass spilled up to t (before the edge's downhill segment changes)."""
+        self.done += self._since(state, t)
+        self.since = None
+
+    def before_freezing(self, state, t) -> None:
+        self.bank(state, t)
+
+    def outflow(self, state, t):
+        return self.done + self._since(state, t)
+
+    def outflow_rate(self, state, t):
+        if self.since is None:
+            return state.model.zero
+        return laws.edge_flux(state.model, self.edge_r(state, t))
+
+    def steady_certificate(self, state, t):
+        """The steady state, once the zone spans the table with the steady slopes and no breaks (MODEL.md 3.5)."""
+        z = self.zone
+        times = state.inflow.breakpoints
+        if (self.steady or z.up.breaks or z.down.breaks or not state.is_wall(z.upper)
+                or (times and times[-1] > t)):
+            return None
+        if laws.open_edge_is_steady(state.model, z.up.slope(0), z.down.slope(0), state.inflow.slope(t)):
+            return (t, K.STEADY_STATE)
+        return None
+
+    def fire(self, state, kind, t):
+        if kind is K.STEADY_STATE:
+            self.steady = True
+            return Fired(K.STEADY_STATE, self.at, None, [self.zone])
+        return super().fire(state, kind, t)
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        assert r >= -tol and abs(h - self.height) <= tol, f"open edge with r = {r}, h = {h}"
+
+
+class ClosedWallBoundary(_FarBoundary):
+    """The closed wall of a cell: no flux passes, r = 0 there (MODEL.md 3.5)."""
+
+    __slots__ = ()
+    path_kind = "closed"
+    arrival_kind = K.FRONT_AT_CLOSED_WALL
+    downhill_kind = K.DOWNHILL_AT_CLOSED_WALL
+
+    def settle(self, state, t):
+        """Emit what keeps r = 0 at the wall; or, when that law fails, let the zone detach from the
+        wall as a retreating front (MODEL.md 3.5, 3.2). Returns ``(emitted, touched, gone)``."""
+        m = state.model
+        z = self.zone
+        R, R_x = z.R_at(m, self.at, t, 0), z.down.slope(0)
+        if not laws.closed_wall_holds(m, R_x):
+            front = Front(Regime.B, self.at, t, m.zero, state.paths.track)
+            z.set_lower(front)
+            state.paths.close(self, t)
+            self.zone = None
+            emitted, touched = front.settle(state, t)
+            return emitted, touched, (self,)
+        emitted, touched = self._emit(state, t, laws.closed_wall_emitted_slope(m, R_x),
+                                      laws.closed_wall_height(m, R))
+        return emitted, touched, ()
+
+    def cell_period(self, model):
+        return laws.cell_period(model, -self.at)
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        assert abs(r) <= tol, f"r = {r} at the closed wall"
+
+
+class InflowSchedule:
+    """The pouring schedule r0(t): it owns the events at its breakpoints (MODEL.md 3.1, 3.3)."""
+
+    __slots__ = ("version",)
+
+    def __init__(self):
+        self.version = 0
+
+    def where(self, t):
+        return 0 * t
+
+    def certificate(self, state, t):
+        """The next breakpoint of the schedule after t (the schedule keeps no redundant point)."""
+        times = state.inflow.breakpoints
+        i = bisect_right(times, t)
+        return (times[i], K.INFLOW_CHANGE) if i < len(times) else None
+
+    def fire(self, state, kind, t):
+        """r0 jumps or changes slope at t: the wall emits, the pouring stops, or a zone is born."""
+        f = state.inflow
+        before, after = f.left(t), f.right(t)
+        z = state.wall_zone
+        touched = [self]
+        emitted = None
+        if after == 0 and f.slope(t) > 0:
+            raise RAMP_FROM_ZERO
+        if z is not None:
+            if after > 0:
+                emitted, more = state.wall.emit(state, t, jump=before != after)
+                return Fired(K.INFLOW_CHANGE, state.model.zero, emitted, touched + more + [z])
+            return self._stop(state, z, t, jump=before > 0, touched=touched)
+        if after > 0 and before == 0:
+            emitted, more = self.birth(state, t)
+            return Fired(K.POURING_STARTED, state.model.zero, emitted, touched + more)
+        return Fired(None, touched=touched)
+
+    def _stop(self, state, z, t, jump, touched):
+        """The pouring stops: the zone at the wall gets a tail at x = 0 (MODEL.md 3.3)."""
+        zero = state.model.zero
+        wall = state.wall
+        tail = Tail(Regime.A if jump else Regime.B, zero, t, zero, state.paths.track)
+        z.set_upper(tail)
+        wall.zone = None
+        return Fired(K.POURING_STOPPED, zero, None, touched + tail.settle(state, t), gone=(wall,))
+
+    def birth(self, state, t):
+        """A zone is born at the wall: a regime-A front and the wall's first emission (MODEL.md 3.2, 3.1).
+
+        Returns ``(emitted, touched)``.
+        """
+        m = state.model
+        x = m.zero
+        below = state.zones[-1] if state.zones else None
+        g_val, g_slope, _ = state.static_ahead(below, x)
+        s = laws.front_regime_A_speed(m)
+        front = Front(Regime.A, x, t, s, state.paths.track)
+        front.ahead = g_slope
+        up, down = state.new_families()
+        sigma = laws.front_emitted_slope(m, s, g_slope)
+        up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t))
+        R_x = laws.wall_emitted_slope(m, sigma, state.inflow.slope(t))
+        down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t))
+        z = state.new_zone(up, down, front, state.wall)
+        state.append_zone(z)
+        return sigma, [front, state.wall, z]

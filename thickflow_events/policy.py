@@ -1,0 +1,146 @@
+"""The number policy: the one place where float mode's tolerances live.
+
+A run is exact (ints and Fractions in) or float (floats in). The policy answers every question
+whose answer depends on rounding:
+
+- *Exact mode* has no tolerance anywhere: two numbers are the same when they are equal, a value is
+  positive when it is > 0.
+- *Float mode* treats numbers within rounding of each other as the same. Every allowance is
+  relative to the problem's own scales, never absolute: lengths to the layer width lambda (or the
+  domain, or the pile), times to the first event time, heights and thicknesses to the inflow and
+  the pile, slopes to theta_f, speeds to v + v_u.
+
+``ThickFlow.policy`` is the model's policy (it knows the speed and slope scales); a simulation
+scales it to its own problem with ``for_run``. The engine asks it, it never writes a tolerance.
+
+>>> from fractions import Fraction
+>>> p = ExactPolicy()
+>>> p.same(Fraction(1, 3), Fraction(1, 3), "x"), p.slack("t", 5)
+(True, 0)
+>>> f = FloatPolicy(slope=0.5, speed=1.3).for_run(length=2.6, time=8.7, height=1.0)
+>>> f.same(1.0, 1.0 + 1e-15, "x"), f.same(1.0, 1.001, "x")
+(True, False)
+"""
+
+from __future__ import annotations
+
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "SLOPE_ROUNDING"]
+
+#: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
+#: rounding of a few hundred operations, far below any physical difference the laws resolve.
+ROUNDING = 1e-10
+
+#: Relative allowance when a law compares a computed speed or slope with one of the model's own
+#: constants (v, v_u, k theta_f): a few ulps of that constant.
+LAW_ROUNDING = 1e-12
+
+#: Relative allowance for deciding whether an emitted slope differs from the one already emitted
+#: (a new break) in float mode. Consecutive layers of a long run differ by about theta_f / m^2, so
+#: this one must stay within a few ulps.
+SLOPE_ROUNDING = 1e-14
+
+
+class ExactPolicy:
+    """Exact arithmetic: no tolerance anywhere."""
+
+    exact = True
+    __slots__ = ()
+
+    def for_run(self, *, length, time, height) -> "ExactPolicy":
+        """The same policy (exact mode has no scales to set)."""
+        return self
+
+    def slack(self, what: str, value=0):
+        """The rounding allowance for a quantity ``what`` near ``value``: always 0."""
+        return 0
+
+    def relative(self, value):
+        """The allowance for comparing with the model constant ``value``: always 0."""
+        return 0
+
+    def same(self, a, b, what: str) -> bool:
+        """``a == b``."""
+        return a == b
+
+    def same_slope(self, a, b) -> bool:
+        """``a == b``."""
+        return a == b
+
+    def positive(self, value, what: str, scale=0) -> bool:
+        """``value > 0``."""
+        return value > 0
+
+    def negative(self, value, what: str, scale=0) -> bool:
+        """``value < 0``."""
+        return value < 0
+
+    def not_before(self, when, now):
+        """A certificate's time. In exact mode it can never be before now."""
+        if when < now:
+            raise AssertionError(f"an event scheduled at {when}, before the current time {now}")
+        return when
+
+    def __repr__(self):
+        return "ExactPolicy()"
+
+
+class FloatPolicy:
+    """Float arithmetic: numbers within rounding of each other, relative to the problem's scales, are the same.
+
+    ``slope`` and ``speed`` come from the model (theta_f and v + v_u); ``length``, ``time`` and
+    ``height`` from the run (``for_run``).
+    """
+
+    exact = False
+    __slots__ = ("scales",)
+
+    def __init__(self, *, slope, speed, length=None, time=None, height=None):
+        self.scales = {"slope": abs(slope), "speed": abs(speed),
+                       "x": abs(length) if length else 1.0,
+                       "t": abs(time) if time else 1.0,
+                       "r": abs(height) if height else 1.0}
+
+    def for_run(self, *, length, time, height) -> "FloatPolicy":
+        """This policy with the run's own length, time and height scales (each must be > 0)."""
+        s = self.scales
+        return FloatPolicy(slope=s["slope"], speed=s["speed"], length=length, time=time, height=height)
+
+    def slack(self, what: str, value=0.0) -> float:
+        """Rounding allowance for a quantity of kind ``what`` ('x', 't', 'r', 'slope', 'speed') near ``value``.
+
+        It is ``ROUNDING`` times the larger of |value| and the problem's scale for that kind.
+        """
+        scale = self.scales[what]
+        v = abs(value)
+        return ROUNDING * (v if v > scale else scale)
+
+    def relative(self, value) -> float:
+        """The allowance for comparing a computed speed or slope with the model constant ``value``."""
+        return LAW_ROUNDING * abs(value)
+
+    def same(self, a, b, what: str) -> bool:
+        """True when a and b differ by no more than rounding."""
+        return abs(a - b) <= self.slack(what, a)
+
+    def same_slope(self, a, b) -> bool:
+        """True when two slopes differ by a few ulps only (the same emission, not a new break)."""
+        return abs(a - b) <= SLOPE_ROUNDING * (abs(a) + self.scales["slope"])
+
+    def positive(self, value, what: str, scale=0.0) -> bool:
+        """True when value is above rounding (of a quantity of size ``scale``)."""
+        return value > self.slack(what, scale)
+
+    def negative(self, value, what: str, scale=0.0) -> bool:
+        """True when value is below minus rounding (of a quantity of size ``scale``)."""
+        return value < -self.slack(what, scale)
+
+    def not_before(self, when, now):
+        """A certificate's time, clamped to now when rounding put it just before."""
+        if when < now:
+            if now - when > self.slack("t", now):
+                raise AssertionError(f"an event scheduled at {when}, before the current time {now}")
+            return now
+        return when
+
+    def __repr__(self):
+        return f"FloatPolicy({self.scales})"

@@ -1,0 +1,167 @@
+"""The state of a run that the owners share: the zones in order, the ground, the inflow, the far
+boundary and the recorded paths, with the neighbour queries the owners need.
+
+``RunState`` holds no law. The owners (``boundaries.py``, ``zone.py``) read and change it through
+the methods below; ``Simulation`` (``engine.py``) holds one and drives the queue.
+
+>>> from fractions import Fraction
+>>> import thickflow_events as tfe
+>>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), inflow=[(0, 1), (5, 1), (5, 0)])
+>>> state = sim.state
+>>> state.wall_zone is state.zones[0], state.is_wall(state.zones[0].upper)
+(True, True)
+>>> _ = sim.run_until(6); state.wall_zone is None, type(state.zones[0].upper).__name__
+(True, 'Tail')
+"""
+
+from __future__ import annotations
+
+from . import laws
+from .boundaries import InflowSchedule, InflowWall
+from .family import BoundaryPath, Family
+from .zone import Zone
+
+__all__ = ["RunState", "PathRecorder"]
+
+
+class PathRecorder:
+    """The finished paths of breaks and boundaries, kept when the run keeps its history."""
+
+    __slots__ = ("track", "ended_breaks", "ended_boundaries")
+
+    def __init__(self, track: bool):
+        self.track = bool(track)
+        self.ended_breaks = [] if track else None
+        self.ended_boundaries = []
+
+    def close(self, b, t) -> None:
+        """The boundary ``b`` ends at t: keep its path."""
+        if b.path is not None:
+            pts = list(b.path)
+            if pts[-1][0] != t:
+                pts.append((t, b.x(t)))
+            self.ended_boundaries.append(BoundaryPath(b.path_kind, tuple(pts)))
+
+
+class RunState:
+    """What the owners of a run share.
+
+    ``zones`` runs from the lowest zone up; ``wall`` is the inflow wall (the upper edge of the top
+    zone while it pours), ``far`` the far boundary (None on an endless floor), ``schedule`` the
+    owner of the inflow's breakpoints, ``ground`` the static profile, ``inflow`` r0(t) and
+    ``initial`` the pile at t = 0.
+    """
+
+    __slots__ = ("model", "policy", "inflow", "initial", "ground", "zones", "wall", "far", "schedule",
+                 "paths")
+
+    def __init__(self, model, policy, *, inflow, initial, ground, far, track):
+        self.model = model
+        self.policy = policy
+        self.inflow = inflow
+        self.initial = initial
+        self.ground = ground
+        self.far = far
+        self.zones = []
+        zero = model.zero
+        self.wall = InflowWall(zero, zero, zero, track)
+        self.schedule = InflowSchedule()
+        self.paths = PathRecorder(track)
+
+    # --- zones ---------------------------------------------------------------------------------
+
+    def new_families(self):
+        """An empty uphill family and an empty downhill family (MODEL.md 2)."""
+        m, ended = self.model, self.paths.ended_breaks
+        return (Family("uphill", laws.uphill_speed(m), ended),
+                Family("downhill", laws.downhill_speed(m), ended))
+
+    def new_zone(self, up, down, lower, upper) -> Zone:
+        """A zone with these families and edges (not yet in the list)."""
+        return Zone(up, down, lower, upper)
+
+    def append_zone(self, z) -> None:
+        """Put ``z`` on top of the zones."""
+        self.zones.append(z)
+
+    def insert_zone_above(self, z, new) -> None:
+        """Put ``new`` just above ``z``."""
+        self.zones.insert(self.index(z) + 1, new)
+
+    def remove_zone(self, z) -> None:
+        """Take ``z`` out of the zones."""
+        del self.zones[self.index(z)]
+
+    def index(self, z) -> int:
+        """Position of ``z`` from the lowest zone up. Runtime complexity: O(number of zones)."""
+        for i, other in enumerate(self.zones):
+            if other is z:
+                return i
+        raise AssertionError("zone not found")
+
+    def below(self, z):
+        """The zone just below ``z``, or None."""
+        i = self.index(z)
+        return self.zones[i - 1] if i > 0 else None
+
+    def above(self, z):
+        """The zone just above ``z``, or None."""
+        i = self.index(z)
+        return self.zones[i + 1] if i + 1 < len(self.zones) else None
+
+    @property
+    def wall_zone(self):
+        """The zone bounded by the inflow wall, or None when nothing rolls there."""
+        zones = self.zones
+        return zones[-1] if zones and zones[-1].upper is self.wall else None
+
+    def is_wall(self, edge) -> bool:
+        """True when ``edge`` is the inflow wall."""
+        return edge is self.wall
+
+    # --- the ground ----------------------------------------------------------------------------
+
+    def static_ahead(self, below, x):
+        """Static height, slope and next break ahead of a front at x, whose zone has ``below`` under it.
+
+        A tail below lays ground that is not yet written to the profile: its trail counts first.
+        """
+        tail = below.upper if below is not None else None
+        if tail is not None and tail.trail is not None and x <= tail.trail[0]:
+            return tail.trail_height(x), tail.trail[2], None
+        g = self.ground
+        nxt = g.break_below(x)
+        if nxt is not None and self.far is not None and nxt <= self.far.at:
+            nxt = None
+        if tail is not None and tail.trail is not None and nxt is not None and nxt < tail.trail[0]:
+            nxt = tail.trail[0]
+        return g.value_left(x), g.slope_left(x), nxt
+
+    def clip_trail(self, tail, low) -> None:
+        """The front above rolled down to ``low`` over the tail's pending trail: the trail starts there now."""
+        if tail.trail is not None and low < tail.trail[0]:
+            tail.trail = (low, tail.trail_height(low), tail.trail[2])
+
+    def commit_trail(self, b, x, h, t) -> None:
+        """Write the static surface a boundary laid since its anchor into the ground.
+
+        A tail's trail is written only up to the front of the zone above it: that front has
+        rolled over the rest of it since.
+        """
+        if b.trail is None:
+            return
+        tx, th, _ = b.trail
+        if x < tx:
+            above = self.above(b.zone)
+            if above is not None:
+                top = above.lower.x(t)
+                if top < tx:
+                    tx, th = top, b.trail_height(top)
+            if x < tx:
+                self.ground.assign(x, tx, h, th)
+        elif x > tx:
+            self.ground.assign(tx, x, th, h)
+
+    def r_slack(self, h, t):
+        """The rounding allowance of r = u - c t - k h at height h and time t (0 in exact mode)."""
+        return self.policy.slack("r", laws.rolling_magnitude(self.model, h, t))
