@@ -2,8 +2,8 @@
 
 It prints the machine, then each figure with its target and PASS or MISS (a miss never fails
 the process), then a summary. Every workload is the paper's problem (v = 3/10, v_u = 1,
-theta_f = 1/2, r0 = 1; float mode ``ThickFlow(0.3, 1.0, 0.5)``, r0 = 1.0) driven through the
-public API only. The exit status is 1 only for a failed correctness check (an exact run that
+theta_f = 1/2, r0 = 1; float mode ``ThickFlow(0.3, 1.0, 0.5)``, r0 = 1.0), in the open, in a
+closed cell or over a pile of terraces, driven through the public API only. The exit status is 1 only for a failed correctness check (an exact run that
 disagrees with the closed forms, an event queue that runs empty) or a crashed section; a missed
 target never fails the process.
 
@@ -12,7 +12,12 @@ Sections (``--only`` takes a comma-separated list of these names):
   float    1. float-mode events/s
   exact    2. exact-mode (Fraction) events/s
   general  1b. the same with Simulation(..., fast=False), the general queue-driven path
+  ratios   7. microseconds per event of the general path, a closed cell and a pile of 100 terraces,
+              against the paper's problem on the default path, in one process
   long     3. 10^6 periods (2*10^6 events): wall time, float and exact, checked against the closed forms
+  long-general
+           3b. float: 10^7 periods on the general path against the closed forms, and 10^6 periods
+              of a closed cell against its periodicity law
   memory   4. peak memory of a short against a long run (no history): it must not grow
   gmpy2    5. the optional gmpy2 backend, if gmpy2 and ThickFlow(..., backend=) both exist:
               speed-up, identical event times, and its 10^6-period run
@@ -41,7 +46,7 @@ from fractions import Fraction
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-SECTIONS = ["float", "exact", "general", "long", "memory", "gmpy2", "grid", "profile"]
+SECTIONS = ["float", "exact", "general", "ratios", "long", "long-general", "memory", "gmpy2", "grid", "profile"]
 
 # Sizes: (default, --quick). --periods overrides the long-run length.
 SIZES = {
@@ -57,10 +62,20 @@ SIZES = {
     "gmpy2_events": (20_000, 2_000),
     "grid_cap": (16_000, 2_000), "grid_budget": (120.0, 20.0),
     "profile_events": (20_000, 2_000),
+    # figure 7: events timed per run (after ratio_warmup events, except on the pile), and the pile
+    "ratio_warmup": (1_000, 200), "ratio_exact_events": (20_000, 2_000), "ratio_float_events": (100_000, 10_000),
+    "ratio_pile_events": (2_500, 500), "ratio_terraces": (100, 100),
+    # figure 3b: the lengths (--periods overrides both), and the runs measured when over --budget
+    "general_periods": (10**7, 10**3), "general_extrapolate_from": (10**6, 10**3),
+    "cell_periods": (10**6, 10**3), "cell_extrapolate_from": (10**5, 10**3),
 }
 
 TARGET_PERIODS = 10**6
 TARGETS = {"float_rate": 300_000, "exact_rate": 40_000, "float_long_s": 10.0, "exact_long_s": 60.0}
+# figure 7: microseconds per event against the paper's problem on the default path, at most
+RATIO_TARGETS = {("general", "exact"): 2.0, ("general", "float"): 2.0,
+                 ("cell", "exact"): 2.0, ("cell", "float"): 3.0, ("terraces", "float"): 15.0}
+GENERAL_TARGET_PERIODS, CELL_TARGET_PERIODS = 10**7, 10**6     # figure 3b
 MEMORY_GROWTH_LIMIT = 1.10        # figure 4 passes when long/short peak <= this
 MEMORY_SLACK_KB = 64              # ... or the long run's heap peak is within this of the short one's
 
@@ -94,6 +109,16 @@ class Report:
             self.failures.append(f"{figure}: {text}")
         self.line(f"{text}: {verdict}")
 
+    def unsupported(self, figure, text, info):
+        """A figure whose run stopped on ``UnsupportedRegimeError``: FAIL-TO-RUN, not a crash of the suite.
+
+        ``info`` is ``{"events", "time", "message"}``. It is a missed figure, not a failed check: the
+        exit status stays 0.
+        """
+        self.note(figure, f"{text}: UnsupportedRegimeError after {info['events']:,} events "
+                          f"(t = {info['time']}): {info['message'].splitlines()[0] if info['message'] else ''}",
+                  "FAIL-TO-RUN")
+
     def note(self, figure, text, verdict="N/A"):
         self.verdicts.append((figure, text, verdict))
         self.line(f"{text}: {verdict}")
@@ -113,6 +138,12 @@ def fmt_rate(x):
 def fmt_periods(events):
     """Events as periods (two events each): 2001 -> '1,000.5'."""
     return f"{events // 2:,}" + (".5" if events % 2 else "")
+
+
+def fmt_count(n):
+    """A power of ten as '10^k', any other count with thousands separators."""
+    k = len(str(n)) - 1
+    return f"10^{k}" if n == 10**k and k > 1 else f"{n:,}"
 
 
 def fmt_s(x):
@@ -194,25 +225,40 @@ def measure_rate(mode, warmup, n, how="run_events", sim_options=None):
     """Events/s of n events after ``warmup`` events on the paper's problem, through ``how``.
 
     ``how`` is "run_events" (``sim.run_events(n)``, which returns the list of the n events) or
-    "step" (a loop of ``sim.step()``, keeping none). If the queue runs empty early (an engine bug:
-    the problem never ends), the rate is over the events done and ``ended_at`` says where.
+    "step" (a loop of ``sim.step()``, keeping none). ``sim_options`` go to ``tfe.Simulation`` (a
+    pile, a far boundary, ``fast=False``). If the queue runs empty early (an engine bug: the
+    problem never ends), the rate is over the events done and ``ended_at`` says where. If the
+    engine raises ``UnsupportedRegimeError`` (in the warm-up or later), ``unsupported`` gives the
+    events processed before it, the time and the message, and the rate is over the events timed.
     """
-    from workloads import QueueEmpty, advance, paper_problem
-    sim, _ = paper_problem(mode, sim_options)
-    sim.run_events(warmup)
-    t0 = time.perf_counter()
-    if how == "run_events":
-        done = len(sim.run_events(n))
-    else:
+    import thickflow_events as tfe
+    from workloads import QueueEmpty, Unsupported, advance, paper_problem
+    sim, done, dt, unsupported = None, 0, 0.0, None
+    try:
+        sim, _ = paper_problem(mode, sim_options)
+        sim.run_events(warmup)
+        t0 = time.perf_counter()
         try:
-            advance(sim, n)
-            done = n
+            if how == "run_events":
+                done = len(sim.run_events(n))
+            else:
+                advance(sim, n)
+                done = n
         except QueueEmpty:
             done = sim.event_count - warmup
-    dt = time.perf_counter() - t0
-    ended = sim.event_count if done < n else None
+        finally:
+            dt = time.perf_counter() - t0
+    except tfe.UnsupportedRegimeError as exc:          # from building the simulation, or run_events
+        unsupported = (Unsupported(sim, exc).as_dict() if sim is not None
+                       else {"events": 0, "time": "0 (building the simulation)", "message": str(exc)})
+    except Unsupported as exc:                          # from a step() loop
+        unsupported = exc.as_dict()
+    if unsupported:
+        done = max(0, sim.event_count - warmup) if sim is not None else 0
+    ended = sim.event_count if done < n and not unsupported else None
     return {"mode": mode, "how": how, "warmup": warmup, "events": done, "requested": n, "seconds": dt,
-            "rate": done / dt if done else float("nan"), "ended_at": ended}
+            "rate": done / dt if done and dt else float("nan"), "ended_at": ended, "unsupported": unsupported,
+            "front_end": None if unsupported or sim.front is None else float(sim.front)}
 
 
 def best_rates(mode, warmup, n, hows, repeats, sim_options=None):
@@ -236,6 +282,9 @@ def sec_rate(rep, args, cfg, mode):
     rep.results[f"{mode}_rate"] = best = best_rates(mode, warmup, n, ("run_events", "step"), repeats)
     for how, label in (("run_events", f"sim.run_events({n})"), ("step", "sim.step() loop")):
         r = best[how]
+        if r["unsupported"]:
+            rep.unsupported(number, f"{mode} {label}", r["unsupported"])
+            continue
         if r["ended_at"] is not None:
             rep.check(number, f"{mode} run goes on: the queue ran EMPTY after {r['ended_at']:,} events "
                               f"(asked {warmup + n:,}); the rate is over the {r['events']:,} done", False)
@@ -261,6 +310,9 @@ def sec_general(rep, args, cfg):
         r = best_rates(mode, warmup, n, ("step",), cfg["repeats"], {"fast": False})["step"]
         r_fast = rep.results.get(f"{mode}_rate", {}).get("step", {}).get("rate")
         rep.results["general_rate"][mode] = r
+        if r["unsupported"]:
+            rep.unsupported("1b", f"{mode} general path", r["unsupported"])
+            continue
         vs = f"; the default (fast) path is x{r_fast / r['rate']:,.1f} faster" if r_fast else ""
         rep.note("1b", f"{mode} general path: {fmt_rate(r['rate'])} over {r['events']:,} events after {warmup:,} "
                        f"(runs: {', '.join(f'{x:,.0f}' for x in r['all_rates'])}); 10^6 periods would take "
@@ -279,17 +331,22 @@ def run_worker(what, mode, periods, repo):
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def plan_length(args, periods, extrapolate_from, rate):
+    """``(periods to run, estimated seconds for all)``: all of them if the estimate (two events a
+    period at ``rate`` events/s) fits --budget (or --full), else ``extrapolate_from``."""
+    estimate = 2 * periods / rate
+    if args.full or estimate <= args.budget or periods <= extrapolate_from:
+        return periods, estimate
+    return extrapolate_from, estimate
+
+
 def plan_long(rep, args, cfg, mode):
-    """How many periods to really run: all of them if the estimate fits --budget (or --full), else fewer."""
-    periods = cfg["periods"]
+    """How many periods of the long run to really run: all of them if the estimate fits --budget (or --full), else fewer."""
     rate = (rep.results.get("gmpy2", {}).get("rate") if mode == "gmpy2" else
             rep.results.get(f"{mode}_rate", {}).get("step", {}).get("rate"))
     if rate is None:                          # no figure 1/2 this time: a short probe
         rate = measure_rate(mode, 500, 5_000 if mode == "float" else 1_000)["rate"]
-    estimate = 2 * periods / rate
-    if args.full or estimate <= args.budget or periods <= cfg["extrapolate_from"]:
-        return periods, estimate
-    return cfg["extrapolate_from"], estimate
+    return plan_length(args, cfg["periods"], cfg["extrapolate_from"], rate)
 
 
 def sec_long(rep, args, cfg):
@@ -313,6 +370,9 @@ def long_one(rep, args, cfg, mode):
     rep.results["long"][mode] = res
     print_checkpoints(rep, res)
     done_periods = res["events"] / 2
+    if res.get("unsupported"):
+        rep.unsupported("3", f"{mode} long run", res["unsupported"])
+        return
     if res["ended_early"]:
         rep.check("3", f"{mode} run goes on: the queue ran EMPTY after {res['events']:,} events "
                        f"(t = {res['ended_early']['time']}), {2 * measured:,} asked", False)
@@ -334,17 +394,215 @@ def long_one(rep, args, cfg, mode):
         rep.target("3", f"float at t_{end['n']:,}: relative errors {errs} (target <= 1e-9)", end["ok"])
 
 
-def print_checkpoints(rep, res):
+def print_checkpoints(rep, res, label=None):
+    if label:
+        rep.line(f"{label}:")
     rep.line(f"{res['mode']}: {'periods':>10} {'wall':>10} {'events/s in segment':>20}   vs closed forms")
     prev_e, prev_w = 0, 0.0
     for c in res["checkpoints"] + [res["end"]]:
         seg = (c["events"] - prev_e) / (c["wall_s"] - prev_w) if c["wall_s"] > prev_w else float("nan")
-        if "equal" in c:
+        if "compare_failed" in c:
+            vs = "not compared: " + c["compare_failed"]
+        elif "equal" in c:
             vs = "all equal" if c["ok"] else "DIFFER: " + str(c["equal"])
         else:
             vs = "max rel err " + f"{max(c['rel_err'].values()):.1e}"
         rep.line(f"{'':6}{fmt_periods(c['events']):>10} {c['wall_s']:>9.2f}s {seg:>20,.0f}   {vs}")
         prev_e, prev_w = c["events"], c["wall_s"]
+
+
+# --- 3b. long runs off the fast path ----------------------------------------------------------
+
+def sec_long_general(rep, args, cfg):
+    import thickflow_events as tfe
+    gp, cp = cfg["general_periods"], cfg["cell_periods"]
+    rep.section(f"3b. long runs off the fast path (float): {fmt_count(gp)} periods on the general path, "
+                f"{fmt_count(cp)} periods of a closed cell")
+    rep.line("each run in a fresh subprocess; the checks at powers of ten are not timed")
+    rep.results["long-general"] = {}
+    for name, runner in (("general", long_general_one), ("cell", long_cell_one)):
+        try:
+            runner(rep, args, cfg, tfe)
+        except Exception as exc:             # one run failing must not hide the other
+            traceback.print_exc()
+            rep.check("3b", f"float {name} long run crashed: {type(exc).__name__}: {str(exc).splitlines()[-1]}", False)
+
+
+def probe_rate(rep, key, mode, sim_options):
+    """Events/s of figure 7's ``key`` run if it was measured, else of a short probe."""
+    rate = rep.results.get("ratios", {}).get(key, {}).get(mode, {}).get("rate")
+    return rate if rate else measure_rate(mode, 500, 5_000, "step", sim_options)["rate"]
+
+
+def plan_note(rep, label, measured, periods, estimate, args):
+    if measured < periods:
+        rep.line(f"{label}: the full run would take ~{fmt_s(estimate)} (> --budget {args.budget:.0f} s): "
+                 f"measuring {measured:,} periods and EXTRAPOLATING (use --full for the real run)")
+
+
+def long_general_one(rep, args, cfg, tfe):
+    periods, label = cfg["general_periods"], "float general path"
+    if not has_parameter(tfe.Simulation, "fast"):
+        rep.note("3b", "Simulation has no 'fast' parameter: the default path is the only one")
+        return
+    rate = (rep.results.get("general_rate", {}).get("float", {}).get("rate")
+            or probe_rate(rep, "general", "float", {"fast": False}))
+    measured, estimate = plan_length(args, periods, cfg["general_extrapolate_from"], rate)
+    plan_note(rep, label, measured, periods, estimate, args)
+    res = run_worker("long-general", "float", measured, args.repo)
+    rep.results["long-general"]["general"] = res
+    print_checkpoints(rep, res, label)
+    end = res["end"]
+    if res["unsupported"]:
+        rep.unsupported("3b", f"{label}, {measured:,} periods", res["unsupported"])
+        if end and "rel_err" in end:
+            errs = ", ".join(f"{k} {v:.1e}" for k, v in end["rel_err"].items())
+            rep.note("3b", f"{label} at t_{end['n']:,}, the last event before it: relative errors {errs}", "INFO")
+        return
+    if res["ended_early"]:
+        rep.check("3b", f"{label} goes on: the queue ran EMPTY after {res['events']:,} events", False)
+    projected = res["wall_s"] * 2 * GENERAL_TARGET_PERIODS / res["events"]
+    how = ("measured" if res["events"] == 2 * GENERAL_TARGET_PERIODS
+           else f"EXTRAPOLATED linearly from {res['events']:,} events ({fmt_s(res['wall_s'])})")
+    res["projected_s"], res["projected_how"] = projected, how
+    rep.note("3b", f"{label} {fmt_count(GENERAL_TARGET_PERIODS)} periods: {fmt_s(projected)}, {how}; "
+                   f"{fmt_rate(res['rate'])}", "INFO")
+    errs = ", ".join(f"{k} {v:.1e}" for k, v in end["rel_err"].items())
+    rep.target("3b", f"{label} at t_{end['n']:,}: relative errors {errs} against the closed forms "
+                     f"(target <= 1e-9)", end["ok"])
+
+
+def long_cell_one(rep, args, cfg, tfe):
+    from workloads import CELL_PHASE, CELL_SAMPLES, CELL_WIDTH, cell_options
+    periods, label = cfg["cell_periods"], f"float closed cell (ClosedWall(at=-{CELL_WIDTH}))"
+    if not has_parameter(tfe.Simulation, "far") or not hasattr(tfe, "ClosedWall"):
+        rep.note("3b", "no closed cell: Simulation has no 'far' parameter or tfe has no ClosedWall")
+        return
+    rate = probe_rate(rep, "cell", "float", cell_options())
+    measured, estimate = plan_length(args, periods, cfg["cell_extrapolate_from"], rate)
+    plan_note(rep, label, measured, periods, estimate, args)
+    res = run_worker("cell", "float", measured, args.repo)
+    rep.results["long-general"]["cell"] = res
+    rep.line(f"{label}: one run_until per period P = {res['cell_period']}, stopping at (k + {CELL_PHASE}) P; "
+             f"reference state at k = {res['reference_periods']}; the law r(t + nP) = r(t), "
+             f"h(t + nP) = h(t) + n v r0 P / L at {CELL_SAMPLES} points of [-{CELL_WIDTH}, 0]")
+    rep.line(f"{'':6}{'periods':>10} {'wall':>10} {'events/s in segment':>20}   max rel err r, h")
+    prev_e, prev_w = 0, 0.0
+    for c in res["checkpoints"] + ([res["end"]] if res["end"] else []):
+        seg = (c["events"] - prev_e) / (c["wall_s"] - prev_w) if c["wall_s"] > prev_w else float("nan")
+        rep.line(f"{'':6}{c['periods']:>10,} {c['wall_s']:>9.2f}s {seg:>20,.0f}   "
+                 f"{c['rel_err']['r']:.1e}, {c['rel_err']['h']:.1e}")
+        prev_e, prev_w = c["events"], c["wall_s"]
+    if res["unsupported"]:
+        rep.unsupported("3b", f"{label}, {measured:,} periods (done {res['done_periods']:,})", res["unsupported"])
+        return
+    projected = res["wall_s"] * CELL_TARGET_PERIODS / res["done_periods"]
+    how = ("measured" if res["done_periods"] == CELL_TARGET_PERIODS
+           else f"EXTRAPOLATED linearly from {res['done_periods']:,} periods ({fmt_s(res['wall_s'])})")
+    res["projected_s"], res["projected_how"] = projected, how
+    rep.note("3b", f"{label} {fmt_count(CELL_TARGET_PERIODS)} periods: {fmt_s(projected)}, {how}; "
+                   f"finished {res['done_periods']:,} periods ({res['events']:,} events, {fmt_rate(res['rate'])})",
+             "INFO")
+    end = res["end"]
+    if end:
+        rep.target("3b", f"{label} after {end['periods'] - res['reference_periods']:,} periods: periodicity law, "
+                         f"relative errors r {end['rel_err']['r']:.1e}, h {end['rel_err']['h']:.1e} (target <= 1e-9)",
+                   end["ok"])
+
+
+# --- 7. cost per event against the paper's problem ------------------------------------------------
+
+def ratio_cases(cfg, tfe):
+    """The runs of figure 7: ``(key, mode, label, warmup, events, sim_options)``, the reference first;
+    and the notes on the runs the API cannot make."""
+    from workloads import CELL_WIDTH, as_model_numbers, cell_options, terraces
+    w = cfg["ratio_warmup"]
+    n = {"exact": cfg["ratio_exact_events"], "float": cfg["ratio_float_events"]}
+    cases, missing = [], []
+    for mode in ("exact", "float"):
+        cases.append(("paper", mode, "paper's problem, default path", w, n[mode], None))
+    if has_parameter(tfe.Simulation, "fast"):
+        for mode in ("exact", "float"):
+            cases.append(("general", mode, "paper's problem, general path (fast=False)", w, n[mode], {"fast": False}))
+    else:
+        missing.append("general path: Simulation has no 'fast' parameter")
+    if has_parameter(tfe.Simulation, "far") and hasattr(tfe, "ClosedWall"):
+        for mode in ("exact", "float"):
+            cases.append(("cell", mode, f"closed cell, far=ClosedWall(at=-{CELL_WIDTH})", w, n[mode], cell_options()))
+    else:
+        missing.append("closed cell: Simulation has no 'far' parameter or tfe has no ClosedWall")
+    pile = as_model_numbers(terraces(cfg["ratio_terraces"]), "float")
+    cases.append(("terraces", "float", f"pile of {cfg['ratio_terraces']} terraces ({len(pile)} points, foot at "
+                                       f"x = {pile[0][0]:g}), from the start", 0, cfg["ratio_pile_events"],
+                  {"pile": pile}))
+    return cases, missing
+
+
+def sec_ratios(rep, args, cfg):
+    import thickflow_events as tfe
+    repeats = cfg["repeats"]
+    rep.section("7. cost per event: the general path, a closed cell and a pile of terraces against the "
+                "paper's problem on the default path")
+    cases, missing = ratio_cases(cfg, tfe)
+    rep.line(f"microseconds per event of a sim.step() loop, best of {repeats} fresh runs; the runs are interleaved "
+             f"(every case once, {repeats} times) after an untimed warm-up run of each case; each run skips its first "
+             f"{cfg['ratio_warmup']:,} events, except the pile, timed from its first event (covering it is the workload)")
+    for text in missing:
+        rep.note("7", text)
+    runs, stopped, crashed = {(k, m): [] for k, m, *_ in cases}, {}, {}
+
+    def measure(key, mode, warmup, events, opts):
+        """One run of a case; a crash is kept for the report, and the other cases go on."""
+        try:
+            return measure_rate(mode, warmup, events, "step", opts)
+        except Exception as exc:
+            traceback.print_exc()
+            crashed[key, mode] = f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
+            return None
+
+    for key, mode, _, _, events, opts in cases:                   # the warm-up
+        measure(key, mode, 0, min(events, 2_000), opts)
+    for _ in range(repeats):
+        for key, mode, _, warmup, events, opts in cases:
+            if (key, mode) in stopped or (key, mode) in crashed:  # neither goes away on a second run
+                continue
+            r = measure(key, mode, warmup, events, opts)
+            if r is not None:
+                runs[key, mode].append(r)
+                if r["unsupported"]:
+                    stopped[key, mode] = r["unsupported"]
+    out = rep.results["ratios"] = {}
+    for key, mode, label, warmup, events, _ in cases:
+        text = f"{mode} {label}"
+        rs = runs[key, mode]
+        if (key, mode) in crashed:
+            out.setdefault(key, {})[mode] = {"label": label, "crashed": crashed[key, mode]}
+            rep.check("7", f"{text} crashed: {crashed[key, mode]}", False)
+            continue
+        best = max(rs, key=lambda r: r["rate"] if r["rate"] == r["rate"] else -1.0)
+        us = [1e6 / r["rate"] for r in rs if r["rate"] == r["rate"]]
+        fig = out.setdefault(key, {})[mode] = {
+            "label": label, "warmup": warmup, "events": best["events"], "requested": events,
+            "us_per_event": min(us) if us else None, "all_us_per_event": us, "rate": best["rate"],
+            "unsupported": stopped.get((key, mode)), "front_end": best["front_end"], "ended_at": best["ended_at"]}
+        if fig["unsupported"]:
+            rep.unsupported("7", text, fig["unsupported"])
+            continue
+        if best["ended_at"] is not None:
+            rep.check("7", f"{text} goes on: the queue ran EMPTY after {best['ended_at']:,} events", False)
+        spread = ", ".join(f"{x:.2f}" for x in us)
+        where = f" after {warmup:,}" if warmup else ""
+        front = f"; front at x = {best['front_end']:.4g} at the end" if key == "terraces" and best["front_end"] is not None else ""
+        figure = f"{text}: {fig['us_per_event']:.2f} us/event (runs: {spread}) over {best['events']:,} events{where}{front}"
+        ref = out.get("paper", {}).get(mode, {})
+        if key == "paper":
+            rep.note("7", f"{figure} (the reference)", "INFO")
+        elif not ref.get("us_per_event"):
+            rep.note("7", f"{figure}; no {mode} reference to compare with")
+        else:
+            fig["ratio"] = ratio = fig["us_per_event"] / ref["us_per_event"]
+            fig["target"] = target = RATIO_TARGETS[key, mode]
+            rep.target("7", f"{figure}: x{ratio:.2f} the {mode} reference (target <= {target:g}x)", ratio <= target)
 
 
 # --- 4. memory ---------------------------------------------------------------------------------
@@ -556,7 +814,8 @@ def sec_profile(rep, args, cfg):
 RUNNERS = {
     "float": lambda rep, args, cfg: sec_rate(rep, args, cfg, "float"),
     "exact": lambda rep, args, cfg: sec_rate(rep, args, cfg, "exact"),
-    "general": sec_general, "long": sec_long, "memory": sec_memory, "gmpy2": sec_gmpy2, "grid": sec_grid, "profile": sec_profile,
+    "general": sec_general, "ratios": sec_ratios, "long": sec_long, "long-general": sec_long_general,
+    "memory": sec_memory, "gmpy2": sec_gmpy2, "grid": sec_grid, "profile": sec_profile,
 }
 
 
@@ -564,7 +823,9 @@ def parse_args(argv):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="small sizes: a smoke run in seconds")
     ap.add_argument("--only", metavar="NAME[,NAME]", help=f"run only these sections: {', '.join(SECTIONS)}")
-    ap.add_argument("--periods", type=int, metavar="N", help="length of the long run, in periods (default 10^6)")
+    ap.add_argument("--periods", type=int, metavar="N",
+                    help="length of the long runs, in periods: the long run (default 10^6) and both runs of "
+                         "long-general (default 10^7 on the general path, 10^6 for the closed cell)")
     ap.add_argument("--full", action="store_true",
                     help="always run the long run in full, however long it takes (no extrapolation)")
     ap.add_argument("--budget", type=float, default=600.0, metavar="SECONDS",
@@ -591,7 +852,7 @@ def main(argv=None):
     import workloads  # noqa: F401  (puts args.repo first on sys.path)
     cfg = {k: v[1 if args.quick else 0] for k, v in SIZES.items()}
     if args.periods is not None:
-        cfg["periods"] = args.periods
+        cfg["periods"] = cfg["general_periods"] = cfg["cell_periods"] = args.periods
     rep = Report()
     t0 = time.perf_counter()
     sec_machine(rep, args, cfg)
