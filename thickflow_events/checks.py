@@ -20,6 +20,8 @@ AssertionError: r = ... at a regime-B front
 
 from __future__ import annotations
 
+from . import laws
+
 __all__ = ["check_state", "ALLOWANCE"]
 
 #: How many rounding allowances of the number policy an invariant may be off in float mode.
@@ -61,7 +63,7 @@ def check_state(sim) -> None:
     gap = h - state.initial
     assert gap.min() >= -tol("r", h.max()), f"h below the initial pile by {gap.min()}"
     worst = max(h.slopes(), default=m.zero)
-    assert worst <= m.theta_f + tol("slope", m.theta_f), f"slope {worst} of h above theta_f"
+    assert laws.above_repose(m, worst) <= tol("slope", m.theta_f), f"slope {worst} of h above theta_f"
     closed = far is not None and far.cell_period(m) is not None
     assert not h.jumps or not sim.exact or closed, f"h jumps at {h.jumps}"
     if far is not None:

@@ -53,6 +53,8 @@ __all__ = [
     "front_emitted_deficit",
     "wall_emitted_excess",
     "front_regime_B_speed_from_excess",
+    "speed_ratio",
+    "above_repose",
     "slope_deficit",
     "slope_excess",
     "slope_from_deficit",
@@ -280,6 +282,16 @@ def wall_emitted_excess(model, deficit, dr0_dt):
     """``R_x - k theta_f`` at the wall, from the arriving ``theta_f - h_x``: ``(k v_u / v) deficit + r0'/v`` (MODEL.md 3.1)."""
     E = model.wall_gain * deficit
     return E + dr0_dt / model.v if dr0_dt else E
+
+
+def speed_ratio(model):
+    """``v / v_u``: the one dimensionless ratio of the speeds, which sets the shape of the solution."""
+    return model.v / model.v_u
+
+
+def above_repose(model, slope):
+    """``slope - theta_f``: how far a static slope lies above the repose slope (> 0 cannot stand)."""
+    return slope - model.theta_f
 
 
 def slope_deficit(model, h_x):

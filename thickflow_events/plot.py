@@ -34,6 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from . import laws
 from .engine import EventKind, Simulation
 from .model import ThickFlow
 from .stratigraphy import stratigraphy
@@ -445,7 +446,7 @@ def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figs
     sim = Simulation(model, r0=r0, history=True)
     rec = record_spacetime(sim, events=2 * periods + 1)
     fig = spacetime(rec, ax=ax, shade=shade, transpose=transpose, figsize=figsize,
-                    title=f"Fig. 2: v/v_u = {float(model.v / model.v_u):.3g}, r0 = {float(sim.r0())}")
+                    title=f"Fig. 2: v/v_u = {float(laws.speed_ratio(model)):.3g}, r0 = {float(sim.r0())}")
     ax = fig.axes[0] if ax is None else ax
     stalls = [e for e in rec.events if e.kind in _STALL_KINDS]
     xs, ts = _f(e.x for e in stalls), _f(e.time for e in stalls)

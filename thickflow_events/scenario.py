@@ -6,6 +6,7 @@ the model's arithmetic policy (a float in an exact run raises TypeError).
 
 from __future__ import annotations
 
+from . import laws
 from .numbers import positive
 from .piecewise import PiecewiseLinear
 
@@ -54,7 +55,7 @@ def pile_points(model, pile):
                          f"add a point (0, h)")
     for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
         slope = (hb - ha) / (xb - xa)
-        if model.policy.positive(slope - model.theta_f, "slope", model.theta_f):
+        if model.policy.positive(laws.above_repose(model, slope), "slope", model.theta_f):
             raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
                              f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope")
     return [(x, h, h) for x, h in pts]
