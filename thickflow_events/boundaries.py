@@ -570,6 +570,13 @@ class ClosedWallBoundary(_FarBoundary):
         z = self.zone
         R, R_x = z.R_at(m, self.at, t, 0), z.down.slope(0)
         if not laws.closed_wall_holds(m, R_x):
+            _, h, _, _, r = z.edge_state(m, 0, t)
+            if state.policy.positive(r, "r", h):
+                raise UnsupportedRegimeError(
+                    law="closed wall (MODEL.md 3.5)", x=self.at,
+                    detail=f"a jump r- = {r} arrives while R_x = {R_x} < k theta_f: the step it reflects "
+                           f"would leave the wall as a retreating front carrying a jump of h, which the "
+                           f"laws do not cover")
             front = Front(Regime.B, self.at, t, m.zero, state.paths.track)
             z.set_lower(front)
             state.paths.close(self, t)

@@ -307,7 +307,7 @@ class Simulation:
             if n > bound:
                 names = ", ".join(f"{k} ({c})" for k, c in kinds.most_common())
                 raise UnsupportedRegimeError(
-                    law="progress in time (docs/model.md 8)", time=t, x=x,
+                    law="progress in time (MODEL.md 3.6)", time=t, x=x,
                     detail=f"{n} events at one instant without time moving on; the kinds that "
                            f"alternate: {names}")
         self._instant = (at, n, kinds)

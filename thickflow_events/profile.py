@@ -95,13 +95,14 @@ def build_profiles(state, t):
         a, below = z.upper.x(t), z.upper
     if a is None or a < zero:
         add_static(static_between(state, a, zero, below, None))
-    h_pts = _dedupe(h_pts)
+    same = state.policy.same
+    h_pts = _dedupe(h_pts, same)
     x, hl, _ = h_pts[-1]
     h_pts[-1] = (x, hl, hl)                 # nothing lies beyond the wall
     if state.far is not None:
         x, _, hr = h_pts[0]
         h_pts[0] = (x, hr, hr)              # nor beyond the far boundary
-    return PiecewiseLinear(_dedupe(r_pts)), PiecewiseLinear(h_pts)
+    return PiecewiseLinear(_dedupe(r_pts, same)), PiecewiseLinear(h_pts)
 
 
 def mass(state, r, h):
@@ -114,12 +115,13 @@ def mass(state, r, h):
     return total.integral(a, zero) - state.initial.constant_left * (zero - a)
 
 
-def _dedupe(points):
-    """Merge points with the same x (the left value of the first, the right value of the last)."""
+def _dedupe(points, same):
+    """Merge points with the same x, or (in float mode) within rounding of each other: the left value
+    of the first, the right value of the last, so that no segment of zero width is built."""
     out = []
     for p in points:
-        if out and out[-1][0] == p[0]:
-            out[-1] = (p[0], out[-1][1], p[2])
+        if out and same(out[-1][0], p[0], "x"):
+            out[-1] = (out[-1][0] if p[0] != 0 else p[0], out[-1][1], p[2])
         else:
             out.append(p)
     return out

@@ -162,6 +162,19 @@ class RunState:
         elif x > tx:
             self.ground.assign(tx, x, th, h)
 
+    def snap(self, x):
+        """Float mode: a place within rounding of the wall, the far boundary or a static break is put
+        exactly on it, so that no sliver of zero width is ever laid. Exact mode: x itself."""
+        pol = self.policy
+        if pol.exact:
+            return x
+        zero = self.model.zero
+        marks = [zero] + self.ground.breaks_around(x) + ([self.far.at] if self.far is not None else [])
+        for mark in marks:
+            if pol.same(mark, x, "x"):
+                return mark
+        return x
+
     def r_slack(self, h, t):
         """The rounding allowance of r = u - c t - k h at height h and time t (0 in exact mode)."""
         return self.policy.slack("r", laws.rolling_magnitude(self.model, h, t))

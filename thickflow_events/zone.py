@@ -186,6 +186,13 @@ class Zone:
                 return None if bound is not None and tc >= bound else (tc, "step")
         return None
 
+    def _step_at(self, pol, q) -> bool:
+        """True when an uphill break at coordinate q (within rounding) carries a step of h."""
+        up = self.up
+        lo = up.index_left(q - pol.slack("x", q))
+        hi = up.index_right(q + pol.slack("x", q))
+        return any(pol.positive(abs(up.jump(i)), "r", up.value(i, up.breaks[i])) for i in range(lo, hi))
+
     # --- firing --------------------------------------------------------------------------------
 
     def fire(self, state, kind, t):
@@ -207,6 +214,11 @@ class Zone:
                 detail="a break crosses a step of h reflected by the closed wall and r would drop below "
                        "0 at once; the laws cover a zero of r that is reached continuously")
         qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
+        if self._step_at(pol, qu):
+            raise UnsupportedRegimeError(
+                law="detachment (MODEL.md 3.4, 3.5)", x=x,
+                detail="r reaches 0 on a step of h reflected by the closed wall: the zone above would start "
+                       "with a front on the step, which the laws do not cover")
         upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
         upper_down = self.down.split(qd, t, state.paths.ended_breaks, pol.slack("x", qd))
         old_upper = self.upper
@@ -227,7 +239,7 @@ class Zone:
     def _freeze(self, state, t):
         """The edges of the zone met: it vanishes, and everything it covered is static (MODEL.md 3.3)."""
         m = state.model
-        x = self.lower.x(t)
+        x = state.snap(self.lower.x(t))
         self.upper.refuse_freezing(state, t)
         h = self.h_at(m, x, t, 0)
         below = state.below(self)
