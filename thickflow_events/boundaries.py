@@ -202,7 +202,7 @@ class InflowWall(Boundary):
 
     def refuse_freezing(self, state, t) -> None:
         r0 = state.inflow.right(t)
-        if r0 > 0:
+        if state.policy.positive(r0, "r"):
             raise UnsupportedRegimeError(law="zone at the inflow wall (MODEL.md 3.1)",
                                          detail=f"a front reached the wall while r0 = {r0} > 0")
 

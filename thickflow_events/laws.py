@@ -172,7 +172,7 @@ def front_regime_B_advances(model, R_x) -> bool:
     In float mode a slope within rounding of ``k theta_f`` counts as equal (the front retreats).
     """
     edge = model.k_theta
-    return R_x > edge + _slack(model, edge)
+    return R_x > edge + model.policy.threshold(edge)
 
 
 def front_regime_B_speed(model, R_x, g_slope):
@@ -221,8 +221,10 @@ def front_retreat_speed(model, h_x, r_x):
     if not r_x > 0:
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} <= 0 just uphill of the front")
     s = -model.v + model.v_u * (model.theta_f - h_x) / r_x
-    if s < model.v_u - _slack(model, model.v_u):
-        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} below v_u = {model.v_u}")
+    if s < model.v_u:
+        if s < model.v_u - _slack(model, model.v_u):
+            raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} below v_u = {model.v_u}")
+        s = model.v_u                             # rounding, at R_x = k theta_f
     return s
 
 
@@ -253,8 +255,10 @@ def tail_regime_B_speed(model, h_x, r_x):
     if not r_x < 0:
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} >= 0 just below the tail")
     s = -model.v + model.v_u * (model.theta_f - h_x) / r_x
-    if s > -model.v + _slack(model, model.v):
-        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} above -v = {-model.v}")
+    if s > -model.v:
+        if s > -model.v + _slack(model, model.v):
+            raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} above -v = {-model.v}")
+        s = -model.v                              # rounding, at h_x = theta_f
     return s
 
 
@@ -345,7 +349,7 @@ def closed_wall_emitted_slope(model, R_x):
     It keeps r = 0 at the wall, and holds while ``R_x >= k theta_f``; below that the zone detaches
     from the wall as a retreating front.
     """
-    if R_x < model.k_theta - _slack(model, model.k_theta):
+    if R_x < model.k_theta - model.policy.threshold(model.k_theta):
         raise UnsupportedRegimeError(law="closed wall (MODEL.md 3.5)",
                                      detail=f"R_x = {R_x} < k theta_f = {model.k_theta}: the deposit would be "
                                             f"steeper than theta_f")
@@ -414,7 +418,7 @@ def closed_wall_holds(model, R_x) -> bool:
 
     Below that, the zone detaches from the wall as a retreating front.
     """
-    return R_x >= model.k_theta - _slack(model, model.k_theta)
+    return R_x >= model.k_theta - model.policy.threshold(model.k_theta)
 
 
 def open_edge_is_steady(model, h_x, R_x, inflow_slope) -> bool:

@@ -24,15 +24,19 @@ scales it to its own problem with ``for_run``. The engine asks it, it never writ
 
 from __future__ import annotations
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "SLOPE_ROUNDING"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
 ROUNDING = 1e-10
 
 #: Relative allowance when a law compares a computed speed or slope with one of the model's own
-#: constants (v, v_u, k theta_f): a few ulps of that constant.
-LAW_ROUNDING = 1e-12
+#: constants (v, v_u, k theta_f), where a law's range begins or ends.
+LAW_ROUNDING = 1e-9
+
+#: Relative allowance when a slope is compared with a threshold that decides a regime (R_x against
+#: k theta_f): late in a long run the physics lies in differences of 1e-12 and less, so it stays tight.
+THRESHOLD_ROUNDING = 1e-12
 
 #: Relative allowance for deciding whether an emitted slope differs from the one already emitted
 #: (a new break) in float mode. Consecutive layers of a long run differ by about theta_f / m^2, so
@@ -56,6 +60,10 @@ class ExactPolicy:
 
     def relative(self, value):
         """The allowance for comparing with the model constant ``value``: always 0."""
+        return 0
+
+    def threshold(self, value):
+        """The allowance for comparing a slope with the regime threshold ``value``: always 0."""
         return 0
 
     def same(self, a, b, what: str) -> bool:
@@ -117,6 +125,10 @@ class FloatPolicy:
     def relative(self, value) -> float:
         """The allowance for comparing a computed speed or slope with the model constant ``value``."""
         return LAW_ROUNDING * abs(value)
+
+    def threshold(self, value) -> float:
+        """The allowance for comparing a slope with the regime threshold ``value`` (a few ulps)."""
+        return THRESHOLD_ROUNDING * abs(value)
 
     def same(self, a, b, what: str) -> bool:
         """True when a and b differ by no more than rounding."""

@@ -144,16 +144,19 @@ class Zone:
                        t + (x - ux[n - 1]) / gap if n > 0 else None,
                        laws.rolling_jump_across_step(m, -h_jump[n - 1]) if n > 0 else None)
                       for n in range(i, -1, -1))
-            found = self._zero_along(pol, t, r, pieces, leave(x, down.speed), best and best[0])
+            found = self._zero_along(pol, t, r, pieces, leave(x, down.speed), best and best[0],
+                                     state.r_slack(h, t))
             if found is not None:
                 best = (found[0], q, down, found[1])
         for i, (q, x) in enumerate(zip(uq, ux)):
             j = down.index_right(down.q_of(x, t))
-            r = laws.rolling_thickness(m, self.R_at(m, x, t, j), self.h_at(m, x, t, i))
+            h = self.h_at(m, x, t, i)
+            r = laws.rolling_thickness(m, self.R_at(m, x, t, j), h)
             pieces = ((laws.rolling_rate_on_uphill(m, down.slope(n)),
                        t + (dx[n] - x) / gap if n < len(dx) else None,
                        R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
-            found = self._zero_along(pol, t, r, pieces, leave(x, up.speed), best and best[0])
+            found = self._zero_along(pol, t, r, pieces, leave(x, up.speed), best and best[0],
+                                     state.r_slack(h, t))
             if found is not None:
                 best = (found[0], q, up, found[1])
         if best is None:
@@ -163,20 +166,23 @@ class Zone:
         return hit, (x if how is None else ("step", x))
 
     @staticmethod
-    def _zero_along(pol, t, r, pieces, end, bound):
+    def _zero_along(pol, t, r, pieces, end, bound, r_slack):
         """Follow r along one break from time t; return (time, how) of its first zero, or None.
 
         ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
         crossing (None: none before the break leaves) and the jump of r there. ``end`` is when the
         break meets an edge of its zone (a zero then does not count); ``bound`` is the earliest zero
         already found elsewhere. ``how`` is None, or "step" when a crossing drops r below 0 at once.
+        In float mode a zero within rounding of ``end`` (the rounding of r, ``r_slack``, over the
+        rate at which r falls) is the edge's own zero, not a detachment.
         """
         tc = t
         for rate, nxt, jump in pieces:
             crossing = nxt is not None and (end is None or nxt < end)
             stop = nxt if crossing else end
             hit = decay_time(tc, r, rate)
-            if hit is not None and (stop is None or hit <= stop) and (end is None or hit < end - pol.slack("t", end)):
+            if hit is not None and (stop is None or hit <= stop) and (
+                    end is None or hit < end - pol.slack("t", end) - (r_slack / -rate if r_slack else 0)):
                 return None if bound is not None and hit >= bound else (hit, None)
             if not crossing or (bound is not None and stop >= bound):
                 return None
