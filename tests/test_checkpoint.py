@@ -98,10 +98,19 @@ def test_bad_checkpoints_are_value_errors_naming_the_field(mutate, field):
 def test_a_state_that_breaks_an_invariant_is_refused():
     """A consistent-looking checkpoint whose state breaks an invariant is never resumed."""
     def lift(d):
-        slope, b = d["zones"][0]["up"]["segments"][0]
-        d["zones"][0]["up"]["segments"][0] = [slope, str(F(b) + 1)]   # h jumps at the front
+        slope, b, deficit = d["zones"][0]["up"]["segments"][0]
+        d["zones"][0]["up"]["segments"][0] = [slope, str(F(b) + 1), deficit]   # h jumps at the front
     with pytest.raises(ValueError, match="invariant"):
         tfe.Simulation.from_json(corrupt(lift))
+
+
+def test_an_offset_that_disagrees_with_its_slope_is_refused():
+    """A segment's offset from the repose slope must be its own: an edited one is an invariant broken."""
+    def edit(d):
+        slope, b, deficit = d["zones"][0]["up"]["segments"][0]
+        d["zones"][0]["up"]["segments"][0] = [slope, b, str(F(deficit) + F(1, 100))]
+    with pytest.raises(ValueError, match="offset"):
+        tfe.Simulation.from_json(corrupt(edit))
 
 
 def test_a_queue_that_does_not_match_the_state_is_refused():

@@ -109,8 +109,8 @@ def test_unsupported_state_names_time_place_and_law():
     sim = tfe.Simulation(EXACT, r0=1)
     # corrupt the arriving downhill slope so the switch to regime B would retreat (R_x <= k theta_f)
     down = sim.state.zones[0].down
-    slope, b = down.segments[0]
-    down.segments[0] = (Fraction(-1), b)
+    slope, b, _ = down.segments[0]
+    down.segments[0] = (Fraction(-1), b, Fraction(-1) - EXACT.k * EXACT.theta_f)
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.step()
     err = info.value

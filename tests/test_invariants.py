@@ -98,7 +98,7 @@ def test_check_detects_a_broken_state():
     sim = sim_for((Fraction(3, 10), 1, Fraction(1, 2), 1))
     sim.run_events(3)
     up = sim.state.zones[0].up
-    slope, b = up.segments[0]
-    up.segments[0] = (slope, b + 1)               # a made-up jump in h at the front
+    slope, b, deficit = up.segments[0]
+    up.segments[0] = (slope, b + 1, deficit)      # a made-up jump in h at the front
     with pytest.raises(AssertionError):
         check_state(sim)

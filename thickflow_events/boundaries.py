@@ -98,10 +98,11 @@ class Boundary:
     ``zone`` is the zone it bounds; ``trail`` is ``(x, h, slope)`` for a boundary that lays static
     ground behind it (a tail or a retreating front): the surface since the anchor is the line
     through (x, h) with that slope. ``version`` invalidates its queued entries; ``path`` collects
-    (t, x) vertices when the run keeps its history.
+    (t, x) vertices when the run keeps its history. ``doubt`` is the rounding of its current
+    certificate's time (0 in exact mode): a decay time ``r / rate`` is only as good as r.
     """
 
-    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail")
+    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail", "doubt")
 
     #: the kind of path it leaves in ``boundary_paths()``
     path_kind = ""
@@ -114,6 +115,7 @@ class Boundary:
         self.version = 0
         self.path = [(t0, x0)] if track else None
         self.trail = None
+        self.doubt = 0
 
     def x(self, t):
         """Position at time t."""
@@ -173,13 +175,14 @@ class InflowWall(Boundary):
         m = state.model
         z = self.zone
         down = z.down
-        R_x = laws.wall_emitted_slope(m, z.up.slope(-1), state.inflow.slope(t))
+        E = laws.wall_emitted_excess(m, z.up.offset(-1), state.inflow.slope(t))
+        R_x = laws.slope_from_excess(m, E)
         if not jump and state.policy.same_slope(R_x, down.slope(-1)):
             return None, []
         zero = m.zero
         value = laws.wall_invariant(m, state.inflow.right(t), z.h_at(m, zero, t, -1), t)
         touched = []
-        if down.emit_upper(down.q_of(zero, t), R_x, value, t, zero) and len(down.breaks) <= 1:
+        if down.emit_upper(down.q_of(zero, t), R_x, value, t, zero, E) and len(down.breaks) <= 1:
             touched.append(z.lower)
         return R_x, touched
 
@@ -239,27 +242,33 @@ class Front(Boundary):
         z = self.zone
         if not pol.exact:
             self._snap_to_break(state, t)
-        x, h, h_x, R_x, r_front = z.edge_state(m, 0, t)
+        x, h, D, E, r_front = z.edge_state(m, 0, t)
         below = state.below(z)
         if below is not None:
             state.clip_trail(below.upper, min(self.x0, x))
         state.commit_trail(self, x, h, t)
-        self.regime = laws.front_regime(m, self.regime, r_front, R_x, state.r_slack(h, t))
+        self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
         g_val, g_slope, _ = state.static_ahead(below, x)
-        s = laws.front_speed(m, self.regime, h_x, R_x, g_slope)
+        s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
         touched = [self, z]
         emitted = None
         if self.regime is Regime.RETREAT:
             self.ahead = None
-            self.trail = (x, h, laws.frozen_slope(m, h_x, s))
+            self.trail = (x, h, laws.frozen_slope(m, z.up.slope(0), s))
             return emitted, touched
+        if g_val - h > state.r_slack(h, t):
+            raise UnsupportedRegimeError(
+                law="front (MODEL.md 3.2)",
+                detail=f"the front reaches a cliff: the static ground ahead stands {g_val - h} above the zone; "
+                       f"the laws cover a front over continuous ground")
         self.ahead = g_slope
         self.trail = None
-        sigma = laws.front_emitted_slope(m, s, g_slope)
+        D_new = laws.front_emitted_deficit(m, s, g_slope)
+        sigma = laws.slope_from_deficit(m, D_new)
         up = z.up
         if not pol.same_slope(sigma, up.slope(0)) and up.emit_lower(
-                up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x):
+                up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x, D_new):
             emitted = sigma
             if len(up.breaks) <= 1:
                 touched.append(z.upper)
@@ -269,7 +278,7 @@ class Front(Boundary):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``."""
         z = self.zone
         ahead = self.ahead if self.ahead is not None else state.model.zero
-        return laws.front_speed(state.model, self.regime, z.up.slope(0), z.down.slope(0), ahead)
+        return laws.front_speed(state.model, self.regime, z.up.offset(0), z.down.offset(0), ahead)
 
     def _snap_to_break(self, state, t):
         """Float mode: put a front that is within rounding of a static break exactly on it."""
@@ -295,11 +304,14 @@ class Front(Boundary):
         if far is not None and self.speed < 0:
             best = (meeting_time(x, self.speed, far.at, m.zero, t), far.arrival_kind)
         g_val, g_slope, nxt = state.static_ahead(below, x)
+        doubt = 0
         if self.regime is Regime.A:
             rate = laws.front_regime_A_rate(m, g_slope)
-            when = decay_time(t, z.edge_state(m, 0, t)[4], rate)
+            _, h, _, _, r_minus = z.edge_state(m, 0, t)
+            when = decay_time(t, r_minus, rate)
             if when is not None:
                 best = _earlier(best, (when, K.FRONT_A_TO_B), pol)
+                doubt = pol.doubt(state.r_slack(h, t), rate, when)
         else:
             if self.regime is not Regime.B:
                 nxt = None
@@ -316,6 +328,7 @@ class Front(Boundary):
                 best = (t, K.FRONT_AT_STATIC_BREAK)          # it sits on a break it has not yet read
             elif nxt is not None and self.speed < 0:
                 best = _earlier(best, (meeting_time(x, self.speed, nxt, m.zero, t), K.FRONT_AT_STATIC_BREAK), pol)
+        self.doubt = doubt if best is not None and best[1] is K.FRONT_A_TO_B else 0
         return best
 
     def fire(self, state, kind, t):
@@ -359,12 +372,12 @@ class Tail(Boundary):
         """
         m = state.model
         z = self.zone
-        x, h, h_x, R_x, r_minus = z.edge_state(m, -1, t)
+        x, h, D, E, r_minus = z.edge_state(m, -1, t)
         state.commit_trail(self, x, h, t)
         self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
-        s = laws.tail_speed(m, self.regime, h_x, R_x)
+        s = laws.tail_speed(m, self.regime, D, E)
         self.anchor(x, t, s)
-        self.trail = (x, h, laws.frozen_slope(m, h_x, s))
+        self.trail = (x, h, laws.frozen_slope(m, z.up.slope(-1), s))
         touched = [self, z]
         above = state.above(z)
         if above is not None:
@@ -374,7 +387,7 @@ class Tail(Boundary):
     def law_speed(self, state, t):
         """The speed the laws give this tail now, from its regime and its zone's slopes."""
         z = self.zone
-        return laws.tail_speed(state.model, self.regime, z.up.slope(-1), z.down.slope(-1))
+        return laws.tail_speed(state.model, self.regime, z.up.offset(-1), z.down.offset(-1))
 
     def certificate(self, state, t):
         """The tail's next event: an arrival from either family, or the end of its jump."""
@@ -390,11 +403,15 @@ class Tail(Boundary):
             when = _meet(self, t, z.down.highest, z.down, pol)
             if when is not None:
                 best = _earlier(best, (when, K.DOWNHILL_AT_TAIL), pol)
+        self.doubt = 0
         if self.regime is Regime.A:
-            _, _, h_x, _, r_minus = z.edge_state(m, -1, t)
-            when = decay_time(t, r_minus, laws.tail_regime_A_rate(m, h_x))
+            _, h, D, _, r_minus = z.edge_state(m, -1, t)
+            rate = laws.tail_regime_A_rate(m, D)
+            when = decay_time(t, r_minus, rate)
             if when is not None:
                 best = _earlier(best, (when, K.TAIL_A_TO_B), pol)
+                if best[1] is K.TAIL_A_TO_B:
+                    self.doubt = pol.doubt(state.r_slack(h, t), rate, when)
         return best
 
     def fire(self, state, kind, t):
@@ -437,14 +454,15 @@ class _FarBoundary(Boundary):
         emitted, touched, more_gone = self.settle(state, t)
         return Fired(self.arrival_kind, self.at, emitted, touched, gone=tuple(gone) + more_gone)
 
-    def _emit(self, state, t, slope, h):
+    def _emit(self, state, t, deficit, h):
         z = self.zone
         m = state.model
         up = z.up
         x = self.at
         touched = [self, z]
         emitted = None
-        if up.emit_lower(up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x):
+        slope = laws.slope_from_deficit(m, deficit)
+        if up.emit_lower(up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x, deficit):
             emitted = slope
             if len(up.breaks) <= 1:
                 touched.append(z.upper)
@@ -509,7 +527,7 @@ class OpenEdgeBoundary(_FarBoundary):
     def settle(self, state, t):
         """Emit the uphill slope theta_f (the height stays fixed) and start banking the spill."""
         self.since, self.r_since = t, self.edge_r(state, t)
-        emitted, touched = self._emit(state, t, laws.open_edge_emitted_slope(state.model), self.height)
+        emitted, touched = self._emit(state, t, laws.open_edge_emitted_deficit(state.model), self.height)
         return emitted, touched, ()
 
     def _since(self, state, t):
@@ -541,7 +559,7 @@ class OpenEdgeBoundary(_FarBoundary):
         if (self.steady or z.up.breaks or z.down.breaks or not state.is_wall(z.upper)
                 or (times and times[-1] > t)):
             return None
-        if laws.open_edge_is_steady(state.model, z.up.slope(0), z.down.slope(0), state.inflow.slope(t)):
+        if laws.open_edge_is_steady(state.model, z.up.offset(0), z.down.offset(0), state.inflow.slope(t)):
             return (t, K.STEADY_STATE)
         return None
 
@@ -568,8 +586,8 @@ class ClosedWallBoundary(_FarBoundary):
         wall as a retreating front (MODEL.md 3.5, 3.2). Returns ``(emitted, touched, gone)``."""
         m = state.model
         z = self.zone
-        R, R_x = z.R_at(m, self.at, t, 0), z.down.slope(0)
-        if not laws.closed_wall_holds(m, R_x):
+        R, R_x, E = z.R_at(m, self.at, t, 0), z.down.slope(0), z.down.offset(0)
+        if not laws.closed_wall_holds_excess(m, E):
             _, h, _, _, r = z.edge_state(m, 0, t)
             if state.policy.positive(r, "r", h):
                 raise UnsupportedRegimeError(
@@ -583,7 +601,7 @@ class ClosedWallBoundary(_FarBoundary):
             self.zone = None
             emitted, touched = front.settle(state, t)
             return emitted, touched, (self,)
-        emitted, touched = self._emit(state, t, laws.closed_wall_emitted_slope(m, R_x),
+        emitted, touched = self._emit(state, t, laws.closed_wall_emitted_deficit(m, E),
                                       laws.closed_wall_height(m, R))
         return emitted, touched, ()
 
@@ -597,10 +615,11 @@ class ClosedWallBoundary(_FarBoundary):
 class InflowSchedule:
     """The pouring schedule r0(t): it owns the events at its breakpoints (MODEL.md 3.1, 3.3)."""
 
-    __slots__ = ("version",)
+    __slots__ = ("version", "doubt")
 
     def __init__(self):
         self.version = 0
+        self.doubt = 0
 
     def where(self, t):
         return 0 * t
@@ -652,10 +671,12 @@ class InflowSchedule:
         front = Front(Regime.A, x, t, s, state.paths.track)
         front.ahead = g_slope
         up, down = state.new_families()
-        sigma = laws.front_emitted_slope(m, s, g_slope)
-        up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t))
-        R_x = laws.wall_emitted_slope(m, sigma, state.inflow.slope(t))
-        down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t))
+        D = laws.front_emitted_deficit(m, s, g_slope)
+        sigma = laws.slope_from_deficit(m, D)
+        up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t), D)
+        E = laws.wall_emitted_excess(m, D, state.inflow.slope(t))
+        R_x = laws.slope_from_excess(m, E)
+        down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t), E)
         z = state.new_zone(up, down, front, state.wall)
         state.append_zone(z)
         return sigma, [front, state.wall, z]

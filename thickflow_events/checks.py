@@ -11,7 +11,8 @@ rounding, scaled by ``ALLOWANCE`` for the rounding that accumulates over a run.
 >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
 >>> _ = sim.run_events(3); check_state(sim)                # passes silently
 >>> up = sim.state.zones[0].up
->>> up.segments[0] = (up.segments[0][0], up.segments[0][1] + 1)   # break h at the front
+>>> slope, b, deficit = up.segments[0]
+>>> up.segments[0] = (slope, b + 1, deficit)               # break h at the front
 >>> check_state(sim)
 Traceback (most recent call last):
 ...
@@ -48,8 +49,11 @@ def check_state(sim) -> None:
         assert x_lo <= x_hi + tol("x", x_hi) and x_hi <= tol("x", 0), f"zone [{x_lo}, {x_hi}] is inverted or past the wall"
         assert prev_hi is None or prev_hi <= x_lo + tol("x", x_lo), "zones overlap"
         prev_hi = x_hi
-        for fam in (z.up, z.down):
+        for fam, of_offset in ((z.up, laws.slope_from_deficit), (z.down, laws.slope_from_excess)):
             assert len(fam.segments) == len(fam.breaks) + 1, "segments and breaks out of step"
+            for slope, _, offset in fam.segments:
+                assert pol.same_slope(of_offset(m, offset), slope), \
+                    f"{fam.name} segment of slope {slope} carries the offset {offset} of another slope"
             qs = list(fam.breaks)
             assert all(a < b for a, b in zip(qs, qs[1:])), "breaks out of order"
             for q in qs:
@@ -65,7 +69,8 @@ def check_state(sim) -> None:
     worst = max(h.slopes(), default=m.zero)
     assert laws.above_repose(m, worst) <= tol("slope", m.theta_f), f"slope {worst} of h above theta_f"
     closed = far is not None and far.cell_period(m) is not None
-    assert not h.jumps or not sim.exact or closed, f"h jumps at {h.jumps}"
+    cliffs = set(state.initial.jumps)
+    assert closed or not sim.exact or all(x in cliffs for x in h.jumps), f"h jumps at {h.jumps}"
     if far is not None:
         assert all(x_lo >= far.at for x_lo, _ in sim.zones()), "a zone beyond the far boundary"
     fed, now = sim.inflow_mass(), sim.mass()

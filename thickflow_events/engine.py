@@ -257,10 +257,10 @@ class Simulation:
             entry = queue.peek()
             if entry is None or (limit is not None and entry[0] > limit):
                 return None
-            queue.pop()
-            if not self.exact:
-                entry = self._float_tie(entry)
+            entry = queue.pop() if self.exact else queue.pop_by_rank(self._tie_window)
             t, _, _, kind, owner, _ = entry
+            if t < self.time:                    # float: simultaneous events, taken by rank
+                t = self.time
             self.time = t
             self._cache = None
             try:
@@ -312,18 +312,11 @@ class Simulation:
                            f"alternate: {names}")
         self._instant = (at, n, kinds)
 
-    def _float_tie(self, entry):
-        """In float mode, events within rounding of each other are simultaneous: take them by rank."""
-        q = self._queue
-        nxt = q.peek()
-        while (nxt is not None and nxt[1] < entry[1]
-               and nxt[0] <= entry[0] + self.policy.slack("t", entry[0])):
-            q.pop()
-            if entry[4].version == entry[5]:
-                q.push(entry[0], entry[1], entry[3], entry[4])
-            entry = (max(nxt[0], entry[0]),) + nxt[1:]
-            nxt = q.peek()
-        return entry
+    def _tie_window(self, first, other):
+        """Float mode: how far after ``first`` an entry is still simultaneous with it: the policy's
+        rounding of time, plus each certificate's own ``doubt`` (a time at which a small r decays to
+        0 is only as good as r)."""
+        return self.policy.slack("t", first[0]) + first[4].doubt + other[4].doubt
 
     def events(self) -> Iterator[Event]:
         """Generator that advances to each next event and yields it, in time order."""

@@ -51,16 +51,20 @@ class BoundaryPath:
 
 
 class Family:
-    """One family of characteristics in a zone: segments ``(slope, intercept)`` of the invariant in q.
+    """One family of characteristics in a zone: segments ``(slope, intercept, offset)`` of the invariant in q.
 
-    ``breaks[i]`` is the coordinate q between ``segments[i]`` and ``segments[i + 1]``. When
+    ``offset`` is how far the segment's slope lies from the family's reference slope, computed by
+    the laws in their deficit form: ``theta_f - h_x`` for the uphill family, ``R_x - k theta_f``
+    for the downhill one. Late in a run these are tiny differences of nearly equal slopes; kept as
+    numbers of their own, they keep their precision in float mode (in exact mode they are simply
+    exact). ``breaks[i]`` is the coordinate q between ``segments[i]`` and ``segments[i + 1]``. When
     ``ended`` is a list, ``born[i]`` holds the (t, x) where break i was emitted and ``ended``
     collects finished ``BreakPath`` records.
 
     >>> from fractions import Fraction as F
     >>> up = Family("uphill", F(1))               # speed v_u = 1
-    >>> up.start(F(1, 2), F(0), F(0))             # w(q) = q / 2
-    >>> up.emit_lower(F(-3), F(1, 4), up.value(0, F(-3)), F(0), F(-3))
+    >>> up.start(F(1, 2), F(0), F(0), F(0))       # w(q) = q / 2, at theta_f = 1/2
+    >>> up.emit_lower(F(-3), F(1, 4), up.value(0, F(-3)), F(0), F(-3), F(1, 4))
     True
     >>> list(up.breaks), up.x_of(up.breaks[0], F(2)), up.value(0, F(-4))
     ([Fraction(-3, 1)], Fraction(-1, 1), Fraction(-7, 4))
@@ -105,11 +109,16 @@ class Family:
 
     def value(self, index: int, q):
         """The invariant on segment ``index`` at coordinate q."""
-        slope, b = self.segments[index]
+        slope, b, _ = self.segments[index]
         return b + slope * q
 
     def slope(self, index: int):
+        """The slope of segment ``index`` (h_x for the uphill family, R_x for the downhill one)."""
         return self.segments[index][0]
+
+    def offset(self, index: int):
+        """The offset of segment ``index`` from the reference slope (theta_f - h_x, or R_x - k theta_f)."""
+        return self.segments[index][2]
 
     def index_left(self, q) -> int:
         """Index of the segment just below coordinate q (the left one at a break). O(log n)."""
@@ -121,32 +130,32 @@ class Family:
 
     # --- emission and absorption ---------------------------------------------------------------
 
-    def start(self, slope, q, value) -> None:
+    def start(self, slope, q, value, offset) -> None:
         """Give an empty family its first segment, through ``value`` at q."""
-        self.segments.append((slope, value - slope * q))
+        self.segments.append((slope, value - slope * q, offset))
 
-    def emit_lower(self, q, slope, value, t, x) -> bool:
+    def emit_lower(self, q, slope, value, t, x, offset) -> bool:
         """A boundary at the lower end emits a segment starting at q.
 
         Returns True when the breaks changed: a new one, or one replaced or merged away because it
         was emitted at this same coordinate (a zero-width segment).
         """
-        return self._emit(0, q, slope, value, t, x)
+        return self._emit(0, q, slope, value, t, x, offset)
 
-    def emit_upper(self, q, slope, value, t, x) -> bool:
+    def emit_upper(self, q, slope, value, t, x, offset) -> bool:
         """A boundary at the upper end emits a segment starting at q (see ``emit_lower``)."""
-        return self._emit(-1, q, slope, value, t, x)
+        return self._emit(-1, q, slope, value, t, x, offset)
 
-    def _emit(self, end, q, slope, value, t, x) -> bool:
-        seg = (slope, value - slope * q)
+    def _emit(self, end, q, slope, value, t, x, offset) -> bool:
+        seg = (slope, value - slope * q, offset)
         segs, brks = self.segments, self.breaks
-        if segs[end] == seg:
+        if segs[end][:2] == seg[:2]:
             return False
         if brks and brks[end] == q:
             # the end segment has zero width: replace it, and merge if it now equals its neighbour
             neighbour = segs[1] if end == 0 else segs[-2]
             self._pop(end)
-            if neighbour == seg:
+            if neighbour[:2] == seg[:2]:
                 self._close(end, t, x, absorbed=False)
                 return True
             self._push(end, seg)

@@ -26,15 +26,11 @@ __all__ = ["FastPath"]
 class FastPath:
     """The fast path of one simulation: when it applies, and one step of it.
 
-    In float mode it keeps ``theta_f - h_x`` and ``R_x - k theta_f`` of the newest emissions as
-    numbers of their own (``deficit`` and ``excess``): late in a run they are tiny differences of
-    nearly equal slopes, and the deficit form of the laws keeps their precision.
+    It works on the same families as the general path, in the deficit form of the laws (each
+    segment carries its offset from the repose slope), so both paths give the same numbers.
     """
 
-    __slots__ = ("deficit", "excess")
-
-    def __init__(self):
-        self.deficit = self.excess = None
+    __slots__ = ()
 
     def ready(self, sim) -> bool:
         """True when the state is the paper's configuration and nothing else is scheduled.
@@ -42,9 +38,9 @@ class FastPath:
         >>> from fractions import Fraction
         >>> from thickflow_events import Simulation, ThickFlow
         >>> sim = Simulation(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
-        >>> sim._fast.ready(sim)                   # regime A: not yet
+        >>> FastPath().ready(sim)                  # regime A: not yet
         False
-        >>> _ = sim.step(); sim._fast.ready(sim)
+        >>> _ = sim.step(); FastPath().ready(sim)
         True
 
         Runtime complexity: O(1) for the common failures, O(n) queue check on success.
@@ -80,11 +76,10 @@ class FastPath:
         """Process the next event of the fast configuration; return (t, x, kind, emitted).
 
         Returns None, changing nothing, when the event would leave the configuration (a downhill
-        slope that would make the front retreat). In float mode the laws are used in their deficit
-        form; in exact arithmetic both forms give the same rationals.
+        slope that would make the front retreat).
         """
         m = state.model
-        exact = m.exact
+        zero = m.zero
         z = state.zones[0]
         f = z.lower
         up, down = z.up, z.down
@@ -92,50 +87,32 @@ class FastPath:
         if kind is _UP:
             up.segments.pop()
             up.breaks.pop()
-            if exact:                                        # r0 is constant from now on
-                R_x = laws.wall_emitted_slope(m, up.segments[0][0], m.zero)
-            else:
-                E = laws.wall_emitted_excess(m, self.deficit, m.zero)
-                R_x = laws.slope_from_excess(m, E)
+            E = laws.wall_emitted_excess(m, up.segments[0][2], zero)     # r0 is constant from now on
+            R_x = laws.slope_from_excess(m, E)
             if R_x == down.segments[0][0]:
-                return t, m.zero, kind, None
-            if not exact:
-                self.excess = E
-            q = down.q_of(m.zero, t)                         # the wall's downhill coordinate now
-            slope, b = down.segments[0]
-            down.segments.append((R_x, b + (slope - R_x) * q))  # continuous at the wall
+                return t, zero, kind, None
+            q = down.q_of(zero, t)                                       # the wall's coordinate now
+            slope, b, _ = down.segments[0]
+            down.segments.append((R_x, b + (slope - R_x) * q, E))        # continuous at the wall
             down.breaks.append(q)
-            return t, m.zero, kind, R_x
-        if exact:
-            R_x = down.segments[1][0]
-            if not laws.front_regime_B_advances(m, R_x):
-                return None
-        elif not self.excess > 0:
+            return t, zero, kind, R_x
+        E = down.segments[1][2]
+        if not laws.front_advances(m, E):
             return None
         x = f.x(t)
         down.segments.popleft()
         down.breaks.popleft()
-        if exact:
-            s = laws.front_regime_B_speed(m, R_x, f.ahead)
-            sigma = laws.front_emitted_slope(m, s, f.ahead)
-        else:
-            s = laws.front_regime_B_speed_from_excess(m, self.excess, f.ahead)
-            D = laws.front_emitted_deficit(m, s, f.ahead)
-            sigma = laws.slope_from_deficit(m, D)
+        s = laws.front_regime_B_speed_from_excess(m, E, f.ahead)
+        D = laws.front_emitted_deficit(m, s, f.ahead)
+        sigma = laws.slope_from_deficit(m, D)
         f.x0, f.t0, f.speed = x, t, s
-        slope, b = up.segments[0]
+        slope, b, _ = up.segments[0]
         if sigma == slope:
             return t, x, kind, None
-        if not exact:
-            self.deficit = D
         q = up.q_of(x, t)
-        up.segments.appendleft((sigma, b + (slope - sigma) * q))   # h continuous at the front
+        up.segments.appendleft((sigma, b + (slope - sigma) * q, D))     # h continuous at the front
         up.breaks.appendleft(q)
         return t, x, kind, sigma
 
     def enter(self, state):
-        """Start the fast path: read the deficit and the excess of the newest emissions."""
-        m = state.model
-        z = state.zones[0]
-        self.deficit = laws.slope_deficit(m, z.up.segments[0][0])
-        self.excess = laws.slope_excess(m, z.down.segments[-1][0])
+        """Start the fast path (the state already holds everything it needs)."""

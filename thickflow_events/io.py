@@ -41,7 +41,7 @@ def _num(x):
 
 
 def _family(fam: Family) -> dict:
-    return {"segments": [[_num(a), _num(b)] for a, b in fam.segments],
+    return {"segments": [[_num(a), _num(b), _num(c)] for a, b, c in fam.segments],
             "breaks": [_num(q) for q in fam.breaks]}
 
 
@@ -172,9 +172,9 @@ def _read_family(rd, obj, field, name, speed):
     segs = _get(obj, "segments", f"{field}.segments", list)
     brks = _get(obj, "breaks", f"{field}.breaks", list)
     for i, seg in enumerate(segs):
-        if not isinstance(seg, list) or len(seg) != 2:
-            raise ValueError(f"checkpoint field {field}.segments[{i}] must be [slope, intercept]")
-        fam.segments.append((rd.num(seg[0], f"{field}.segments[{i}]"), rd.num(seg[1], f"{field}.segments[{i}]")))
+        if not isinstance(seg, list) or len(seg) != 3:
+            raise ValueError(f"checkpoint field {field}.segments[{i}] must be [slope, intercept, offset]")
+        fam.segments.append(tuple(rd.num(v, f"{field}.segments[{i}]") for v in seg))
     for i, q in enumerate(brks):
         fam.breaks.append(rd.num(q, f"{field}.breaks[{i}]"))
     if len(fam.segments) != len(fam.breaks) + 1:
@@ -245,7 +245,7 @@ def _derive(sim, zones, field_of):
             edge.speed = speed
             if edge.trail is not None:
                 m = sim.model
-                x, h, h_x, _, _ = z.edge_state(m, end, t)
+                h_x = z.up.slope(end)
                 tx, th, slope = edge.trail
                 if not sim.policy.same_slope(slope, laws.frozen_slope(m, h_x, speed)):
                     raise ValueError(f"checkpoint field {f}.{role}.trail: slope {slope} is not the one the "

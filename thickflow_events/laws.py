@@ -55,11 +55,17 @@ __all__ = [
     "front_regime_B_speed_from_excess",
     "speed_ratio",
     "above_repose",
+    "static_slope",
     "slope_deficit",
     "slope_excess",
     "slope_from_deficit",
     "slope_from_excess",
     "front_regime",
+    "front_advances",
+    "rolling_slope",
+    "open_edge_emitted_deficit",
+    "closed_wall_emitted_deficit",
+    "closed_wall_holds_excess",
     "front_speed",
     "tail_regime",
     "tail_speed",
@@ -211,16 +217,17 @@ def front_emitted_slope(model, s, g_slope):
     return (model.vu_theta - s * g_slope if g_slope else model.vu_theta) / (model.v_u - s)
 
 
-def front_retreat_speed(model, h_x, r_x):
+def front_retreat_speed(model, deficit, r_x):
     """Speed of a retreating regime-B front: ``s = -v + v_u (theta_f - h_x) / r_x`` (MODEL.md 3.2, derived).
 
-    h_x and r_x are the zone's slopes just uphill of the front. The zone dies from its lower end;
-    the law needs ``r_x > 0`` and gives ``s >= v_u`` (``= v_u`` exactly when ``R_x = k theta_f``).
+    ``deficit = theta_f - h_x`` and ``r_x`` are the zone's just uphill of the front. The zone dies
+    from its lower end; the law needs ``r_x > 0`` and gives ``s >= v_u`` (``= v_u`` exactly when
+    ``R_x = k theta_f``).
     """
     law = "retreating front, regime B (MODEL.md 3.2)"
     if not r_x > 0:
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} <= 0 just uphill of the front")
-    s = -model.v + model.v_u * (model.theta_f - h_x) / r_x
+    s = -model.v + model.v_u * deficit / r_x
     if s < model.v_u:
         if s < model.v_u - _slack(model, model.v_u):
             raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} below v_u = {model.v_u}")
@@ -241,20 +248,21 @@ def tail_regime_A_speed(model):
     return -model.v
 
 
-def tail_regime_A_rate(model, h_x):
+def tail_regime_A_rate(model, deficit):
     """Rate of the jump below a regime-A tail: ``d r-/dt = -v_u (theta_f - h_x)`` (MODEL.md 3.3)."""
-    return -model.v_u * (model.theta_f - h_x)
+    return -model.v_u * deficit
 
 
-def tail_regime_B_speed(model, h_x, r_x):
+def tail_regime_B_speed(model, deficit, r_x):
     """Speed of a regime-B tail: ``s = -v + v_u (theta_f - h_x) / r_x`` with ``r_x < 0`` (MODEL.md 3.3).
 
-    The result is below -v (the tail outruns the grains) while h_x < theta_f.
+    ``deficit = theta_f - h_x``. The result is below -v (the tail outruns the grains) while
+    h_x < theta_f.
     """
     law = "tail, regime B (MODEL.md 3.3)"
     if not r_x < 0:
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} >= 0 just below the tail")
-    s = -model.v + model.v_u * (model.theta_f - h_x) / r_x
+    s = -model.v + model.v_u * deficit / r_x
     if s > -model.v:
         if s > -model.v + _slack(model, model.v):
             raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} above -v = {-model.v}")
@@ -262,14 +270,14 @@ def tail_regime_B_speed(model, h_x, r_x):
     return s
 
 
-def rolling_rate_on_downhill(model, h_x):
-    """Along a downhill line, ``dr/dt = v_u (h_x - theta_f)`` (MODEL.md 2)."""
-    return model.v_u * (h_x - model.theta_f)
+def rolling_rate_on_downhill(model, deficit):
+    """Along a downhill line, ``dr/dt = v_u (h_x - theta_f) = -v_u deficit`` (MODEL.md 2)."""
+    return -model.v_u * deficit
 
 
-def rolling_rate_on_uphill(model, R_x):
-    """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f)`` (MODEL.md 2)."""
-    return (model.v + model.v_u) * (R_x - model.k * model.theta_f)
+def rolling_rate_on_uphill(model, excess):
+    """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f) = (v + v_u) excess`` (MODEL.md 2)."""
+    return (model.v + model.v_u) * excess
 
 
 # --- The same laws in deficit form, for long float runs -------------------------------------------
@@ -298,6 +306,17 @@ def above_repose(model, slope):
     return slope - model.theta_f
 
 
+def static_slope(model, g_slope):
+    """A static slope as the laws read it. A pile cannot stand steeper than theta_f, and a critical
+    one lies exactly at it: in float mode a slope within rounding of theta_f (or above it by no more
+    than the laws' allowance) is theta_f itself, so that a critical pile emits exactly what the laws
+    say over it, with no spurious deficit for the wall to amplify."""
+    theta = model.theta_f
+    if g_slope > theta - model.policy.threshold(theta) and not g_slope > theta + _slack(model, theta):
+        return theta
+    return g_slope
+
+
 def slope_deficit(model, h_x):
     """``theta_f - h_x``: how far an uphill slope lies below repose."""
     return model.theta_f - h_x
@@ -319,11 +338,21 @@ def slope_from_excess(model, excess):
 
 
 def front_regime_B_speed_from_excess(model, excess, g_slope):
-    """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (MODEL.md 3.2)."""
+    """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (MODEL.md 3.2).
+
+    The same law as ``front_regime_B_speed``, written in the excess E, which keeps its precision in
+    floats however small it is. The speed lies in (-v, 0), or is exactly -v over a critical slope.
+    """
+    law = "advancing front, regime B (MODEL.md 3.2)"
+    v = model.v
     if not excess > 0:
-        raise UnsupportedRegimeError(law="advancing front, regime B (MODEL.md 3.2)",
-                                     detail=f"R_x - k theta_f = {excess} <= 0")
-    return -model.v * excess / (excess + model.k * (model.theta_f - g_slope))
+        raise UnsupportedRegimeError(law=law, detail=f"R_x - k theta_f = {excess} <= 0")
+    s = -v * excess / (excess + model.k * (model.theta_f - g_slope))
+    if s < -v:
+        if s < -v - _slack(model, v):
+            raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} outside [-v, 0)")
+        s = -v                                    # rounding, over a critical slope
+    return s
 
 
 # --- Section 3.5: the far boundary at x = -L ----------------------------------------------------
@@ -358,34 +387,45 @@ def closed_wall_emitted_slope(model, R_x):
 
 # --- Regime transitions (MODEL.md 3.2, 3.3) -------------------------------------------------------
 
-def front_regime(model, regime, r_minus, R_x, r_slack):
+def front_regime(model, regime, r_minus, excess, r_slack):
     """The regime of a front once what arrived has been absorbed (MODEL.md 3.2).
 
-    ``r_minus`` is r just uphill of the front, ``R_x`` the arriving downhill slope and ``r_slack``
-    the rounding allowance of r (0 in exact mode). A regime-B or retreating front that receives a
-    downhill jump (r- > 0) turns to regime A; otherwise regime A stays A, and a continuous front
-    advances in regime B while ``R_x > k theta_f`` and retreats otherwise.
+    ``r_minus`` is r just uphill of the front, ``excess = R_x - k theta_f`` of the arriving
+    downhill slope and ``r_slack`` the rounding allowance of r (0 in exact mode). A regime-B or
+    retreating front that receives a downhill jump (r- > 0) turns to regime A; otherwise regime A
+    stays A, and a continuous front advances in regime B while ``R_x > k theta_f`` and retreats
+    otherwise.
     """
     if regime is not Regime.A:
         if r_minus > r_slack:
             return Regime.A
         if r_minus < -r_slack:
             raise UnsupportedRegimeError(law="front (MODEL.md 3.2)", detail=f"r = {r_minus} < 0 arrived at the front")
-        return Regime.B if front_regime_B_advances(model, R_x) else Regime.RETREAT
+        return Regime.B if front_advances(model, excess) else Regime.RETREAT
     return Regime.A
 
 
-def front_speed(model, regime, h_x, R_x, g_slope):
+def front_advances(model, excess) -> bool:
+    """A continuous front advances when the arriving ``R_x - k theta_f > 0`` (beyond rounding) (MODEL.md 3.2)."""
+    return excess > model.policy.threshold(model.k_theta)
+
+
+def front_speed(model, regime, deficit, excess, g_slope):
     """A front's speed in its regime (MODEL.md 3.2): -v in A, the regime-B law, or the retreat law.
 
-    ``h_x`` and ``R_x`` are the zone's slopes just uphill of the front, ``g_slope`` the static
-    slope ahead of it.
+    ``deficit = theta_f - h_x`` and ``excess = R_x - k theta_f`` are the zone's just uphill of the
+    front, ``g_slope`` the static slope ahead of it.
     """
     if regime is Regime.A:
         return front_regime_A_speed(model)
     if regime is Regime.B:
-        return front_regime_B_speed(model, R_x, g_slope)
-    return front_retreat_speed(model, h_x, rolling_thickness(model, R_x, h_x))
+        return front_regime_B_speed_from_excess(model, excess, g_slope)
+    return front_retreat_speed(model, deficit, rolling_slope(model, deficit, excess))
+
+
+def rolling_slope(model, deficit, excess):
+    """``r_x = R_x - k h_x = (R_x - k theta_f) + k (theta_f - h_x)``, in the deficit form (MODEL.md 2)."""
+    return excess + model.k * deficit
 
 
 def tail_regime(regime, r_minus, r_slack):
@@ -401,11 +441,17 @@ def tail_regime(regime, r_minus, r_slack):
     return regime
 
 
-def tail_speed(model, regime, h_x, R_x):
+def tail_speed(model, regime, deficit, excess):
     """A tail's speed in its regime (MODEL.md 3.3): -v in A, the regime-B law otherwise."""
     if regime is Regime.A:
         return tail_regime_A_speed(model)
-    return tail_regime_B_speed(model, h_x, rolling_thickness(model, R_x, h_x))
+    r_x = rolling_slope(model, deficit, excess)
+    rounding = model.policy.threshold(abs(excess) + abs(model.k * deficit))
+    if not r_x < 0 and r_x <= rounding and rounding:
+        # float mode: r_x is 0 within rounding, its sign lost in E + k D; below the tail r falls
+        # to 0 over a vanishing slope, and the tail runs down as fast as the law allows
+        r_x = -rounding
+    return tail_regime_B_speed(model, deficit, r_x)
 
 
 def rolling_jump_across_step(model, h_jump):
@@ -421,11 +467,27 @@ def closed_wall_holds(model, R_x) -> bool:
     return R_x >= model.k_theta - model.policy.threshold(model.k_theta)
 
 
-def open_edge_is_steady(model, h_x, R_x, inflow_slope) -> bool:
+def open_edge_is_steady(model, deficit, excess, inflow_slope) -> bool:
     """The open-edge pile is in its steady state when the whole zone carries the uphill slope
-    theta_f and the downhill slope the wall emits for it under a constant inflow (MODEL.md 3.5)."""
-    return (inflow_slope == 0 and h_x == open_edge_emitted_slope(model)
-            and R_x == wall_emitted_slope(model, h_x, inflow_slope))
+    theta_f (no deficit) and the downhill slope the wall emits for it under a constant inflow
+    (no excess) (MODEL.md 3.5)."""
+    return inflow_slope == 0 and deficit == open_edge_emitted_deficit(model) and excess == wall_emitted_excess(
+        model, deficit, inflow_slope)
+
+
+def open_edge_emitted_deficit(model):
+    """The open edge emits h_x = theta_f exactly: no deficit (MODEL.md 3.5)."""
+    return model.zero
+
+
+def closed_wall_emitted_deficit(model, excess):
+    """``theta_f - h_x`` of the slope a closed wall emits: ``v (R_x - k theta_f) / (k v_u)`` (MODEL.md 3.5)."""
+    return model.v * excess / (model.k * model.v_u)
+
+
+def closed_wall_holds_excess(model, excess) -> bool:
+    """The closed-wall law holds while ``R_x - k theta_f >= 0`` (within rounding) (MODEL.md 3.5)."""
+    return excess >= -model.policy.threshold(model.k_theta)
 
 
 def cell_period(model, L):

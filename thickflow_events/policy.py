@@ -24,7 +24,7 @@ scales it to its own problem with ``for_run``. The engine asks it, it never writ
 
 from __future__ import annotations
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -32,11 +32,15 @@ ROUNDING = 1e-10
 
 #: Relative allowance when a law compares a computed speed or slope with one of the model's own
 #: constants (v, v_u, k theta_f), where a law's range begins or ends.
-LAW_ROUNDING = 1e-9
+LAW_ROUNDING = 1e-8
 
 #: Relative allowance when a slope is compared with a threshold that decides a regime (R_x against
 #: k theta_f): late in a long run the physics lies in differences of 1e-12 and less, so it stays tight.
 THRESHOLD_ROUNDING = 1e-12
+
+#: The largest rounding of a decay time (r / rate), relative to the time: beyond it two events are
+#: distinct whatever the rounding of r.
+DOUBT_LIMIT = 1e-6
 
 #: Relative allowance for deciding whether an emitted slope differs from the one already emitted
 #: (a new break) in float mode. Consecutive layers of a long run differ by about theta_f / m^2, so
@@ -64,6 +68,10 @@ class ExactPolicy:
 
     def threshold(self, value):
         """The allowance for comparing a slope with the regime threshold ``value``: always 0."""
+        return 0
+
+    def doubt(self, r_slack, rate, when):
+        """The rounding of the time at which r decays to 0 at ``rate``: none."""
         return 0
 
     def same(self, a, b, what: str) -> bool:
@@ -129,6 +137,11 @@ class FloatPolicy:
     def threshold(self, value) -> float:
         """The allowance for comparing a slope with the regime threshold ``value`` (a few ulps)."""
         return THRESHOLD_ROUNDING * abs(value)
+
+    def doubt(self, r_slack, rate, when) -> float:
+        """The rounding of the time ``when`` at which r decays to 0 at ``rate`` (< 0): r's rounding
+        ``r_slack`` over the rate, but never more than ``DOUBT_LIMIT`` of the time itself."""
+        return min(r_slack / -rate, DOUBT_LIMIT * max(abs(when), self.scales["t"]))
 
     def same(self, a, b, what: str) -> bool:
         """True when a and b differ by no more than rounding."""

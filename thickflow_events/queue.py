@@ -82,6 +82,24 @@ class EventQueue:
             self._entries.pop(0)
         return e
 
+    def pop_by_rank(self, window):
+        """Float mode: among the live entries whose time lies within ``window(first, entry)`` of the
+        first one's, remove and return the one of lowest rank (then earliest scheduled).
+
+        Runtime complexity: O(k log n) for k entries in the window.
+        """
+        first = self.peek()
+        if first is None:
+            return None
+        best = first
+        for e in self._entries.islice(1):
+            if e[0] > first[0] + window(first, e):
+                break
+            if e[4].version == e[5] and (e[1], e[2]) < (best[1], best[2]):
+                best = e
+        self._entries.remove(best)
+        return best
+
     def live(self):
         """The live entries in order (for checks). Runtime complexity: O(n)."""
         return [e for e in self._entries if e[4].version == e[5]]

@@ -22,17 +22,21 @@ def _pair(item, name, i):
 
 
 def pile_points(model, pile):
-    """Check an initial static pile and return its ``(x, h, h)`` points.
+    """Check an initial static pile and return its ``(x, h_left, h_right)`` points.
 
-    ``pile`` is ``[(x0, h0), ..., (0, hN)]``: x strictly ascending, the last point at the wall
-    x = 0, every segment's slope <= theta_f (nothing above the repose slope can stand). Left of
-    the first point the floor is flat at h0.
+    ``pile`` is ``[(x0, h0), ..., (0, hN)]``: x ascending, the last point at the wall x = 0, every
+    segment's slope <= theta_f (nothing above the repose slope can stand). An x given twice is a
+    cliff, ``(x, h_left), (x, h_right)``: the ground drops toward the wall there (h_left > h_right;
+    a face rising toward the wall would be steeper than theta_f). Left of the first point the floor
+    is flat at h0.
 
     >>> from fractions import Fraction
     >>> from thickflow_events import ThickFlow
     >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
     >>> pile_points(m, [(-2, 0), (0, 1)])
     [(Fraction(-2, 1), Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(1, 1), Fraction(1, 1))]
+    >>> pile_points(m, [(-2, 1), (-1, 1), (-1, 0), (0, 0)])[1]          # a cliff at x = -1
+    (Fraction(-1, 1), Fraction(1, 1), Fraction(0, 1))
     >>> pile_points(m, [(-1, 0), (0, 1)])
     Traceback (most recent call last):
     ...
@@ -46,19 +50,34 @@ def pile_points(model, pile):
         pts.append((model.number(x, f"pile[{i}] x"), model.number(h, f"pile[{i}] h")))
     if not pts:
         raise ValueError("pile must have at least one point, the last one at x = 0 (got [])")
-    for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
-        if not xb > xa:
-            raise ValueError(f"pile x values must be strictly ascending: pile[{i + 1}] x = {xb} "
-                             f"is not above pile[{i}] x = {xa}")
-    if pts[-1][0] != 0:
-        raise ValueError(f"the last pile point must be at the wall x = 0 (got x = {pts[-1][0]}); "
+    merged = []                                   # (x, h_left, h_right, index of the first point)
+    for i, (x, h) in enumerate(pts):
+        if merged and x == merged[-1][0]:
+            if merged[-1][3] != i - 1:
+                raise ValueError(f"pile x = {x} appears more than twice; a cliff needs exactly two points")
+            if not h < merged[-1][1]:
+                raise ValueError(f"pile[{i - 1}] and pile[{i}] make a vertical face at x = {x} rising toward the "
+                                 f"wall (from {merged[-1][1]} to {h}); a static pile cannot stand above the repose "
+                                 f"slope: a cliff must drop toward the wall")
+            merged[-1] = (x, merged[-1][1], h, i - 1)
+            continue
+        if merged and not x > merged[-1][0]:
+            raise ValueError(f"pile x values must be ascending: pile[{i}] x = {x} comes after x = {merged[-1][0]}")
+        merged.append((x, h, h, i))
+    if merged[-1][0] != 0:
+        raise ValueError(f"the last pile point must be at the wall x = 0 (got x = {merged[-1][0]}); "
                          f"add a point (0, h)")
-    for i, ((xa, ha), (xb, hb)) in enumerate(zip(pts, pts[1:])):
+    if merged[-1][1] != merged[-1][2]:
+        raise ValueError("the pile cannot have a cliff at the wall x = 0; end it with one point (0, h)")
+    if merged[0][1] != merged[0][2]:
+        raise ValueError(f"the pile cannot start with a cliff at x = {merged[0][0]}; the floor left of it is "
+                         f"flat at its first height")
+    for i, ((xa, _, ha, _), (xb, hb, _, _)) in enumerate(zip(merged, merged[1:])):
         slope = (hb - ha) / (xb - xa)
         if model.policy.positive(laws.above_repose(model, slope), "slope", model.theta_f):
             raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
                              f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope")
-    return [(x, h, h) for x, h in pts]
+    return [(x, a, b) for x, a, b, _ in merged]
 
 
 def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
@@ -145,8 +164,8 @@ def far_boundary(model, far, pile_pts):
                          f"start it at or right of {x}")
     first_x, first_h = pile_pts[0][0], pile_pts[0][1]
     height = first_h
-    for (xa, ha, _), (xb, hb, _) in zip(pile_pts, pile_pts[1:]):
-        if xa <= x <= xb:
+    for (xa, _, ha), (xb, hb, _) in zip(pile_pts, pile_pts[1:]):
+        if xa <= x < xb:
             height = ha + (hb - ha) * (x - xa) / (xb - xa)
             break
     if x < first_x:

@@ -135,7 +135,7 @@ class RunState:
             nxt = None
         if tail is not None and tail.trail is not None and nxt is not None and nxt < tail.trail[0]:
             nxt = tail.trail[0]
-        return g.value_left(x), g.slope_left(x), nxt
+        return g.value_left(x), laws.static_slope(self.model, g.slope_left(x)), nxt
 
     def clip_trail(self, tail, low) -> None:
         """The front above rolled down to ``low`` over the tail's pending trail: the trail starts there now."""

@@ -12,8 +12,8 @@ The zone owns two certificates of its interior: *freezing* (its two edges meet, 
 >>> import thickflow_events as tfe
 >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, fast=False)
 >>> z = sim.state.zones[0]
->>> z.interval(sim.time), z.edge_state(sim.model, -1, sim.time)      # x, h, h_x, R_x, r at the wall
-((Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(0, 1), Fraction(5, 13), Fraction(115, 169), Fraction(1, 1)))
+>>> z.interval(sim.time), z.edge_state(sim.model, -1, sim.time)      # x, h, D, E, r at the wall
+((Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(0, 1), Fraction(3, 26), Fraction(50, 169), Fraction(1, 1)))
 >>> z.certificate(sim.state, sim.time) is None                       # no break yet: nothing inside
 True
 """
@@ -35,12 +35,13 @@ class Zone:
     ``split_at`` is the place of the detachment its certificate found, if any.
     """
 
-    __slots__ = ("up", "down", "lower", "upper", "version", "split_at")
+    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt")
 
     def __init__(self, up, down, lower, upper):
         self.up, self.down = up, down
         self.version = 0
         self.split_at = None
+        self.doubt = 0
         self.lower = self.upper = None
         self.set_lower(lower)
         self.set_upper(upper)
@@ -68,12 +69,15 @@ class Zone:
         return laws.downhill_value(model, down.value(index, down.q_of(x, t)), t)
 
     def edge_state(self, model, end, t):
-        """``(x, h, h_x, R_x, r)`` on the zone's side of its lower (end=0) or upper (end=-1) edge."""
+        """``(x, h, D, E, r)`` on the zone's side of its lower (end=0) or upper (end=-1) edge.
+
+        ``D = theta_f - h_x`` and ``E = R_x - k theta_f`` are the offsets of the slopes there.
+        """
         b = self.lower if end == 0 else self.upper
         x = b.x(t)
         h = self.h_at(model, x, t, end)
         R = self.R_at(model, x, t, end)
-        return x, h, self.up.slope(end), self.down.slope(end), laws.rolling_thickness(model, R, h)
+        return x, h, self.up.offset(end), self.down.offset(end), laws.rolling_thickness(model, R, h)
 
     def interval(self, t):
         """``(x_low, x_high)`` now."""
@@ -90,6 +94,7 @@ class Zone:
         lo, hi = self.lower, self.upper
         best = None
         self.split_at = None
+        self.doubt = 0
         if lo.speed > hi.speed:
             x_lo, x_hi = self.interval(t)
             best = (t + (x_hi - x_lo) / (lo.speed - hi.speed), EventKind.ZONE_FROZEN)
@@ -97,7 +102,7 @@ class Zone:
             found = self._first_zero(state, t)
             if found is not None and (best is None or found[0] < best[0]):
                 best = (found[0], EventKind.DETACHMENT)
-                self.split_at = found[1]
+                self.split_at, self.doubt = found[1], found[2]
         steady = self.lower.steady_certificate(state, t)
         if steady is not None and (best is None or steady[0] < best[0]):
             best = steady
@@ -109,7 +114,7 @@ class Zone:
         Between crossings r at a break changes linearly: at a downhill break at
         ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (MODEL.md 2).
         A zero reached only when the break meets an edge of the zone does not count.
-        Returns ``(time, x)`` or None; x is ``("step", x)`` when a crossing of a step of h drops r
+        Returns ``(time, x, doubt)`` or None (doubt: the rounding of that time); x is ``("step", x)`` when a crossing of a step of h drops r
         below 0 at once. Runtime complexity: O(n_u n_d).
         """
         m = state.model
@@ -140,30 +145,30 @@ class Zone:
             i = up.index_left(up.q_of(x, t))
             h = self.h_at(m, x, t, i)
             r = laws.rolling_thickness(m, min(self.R_at(m, x, t, j), self.R_at(m, x, t, j + 1)), h)
-            pieces = ((laws.rolling_rate_on_downhill(m, up.slope(n)),
+            pieces = ((laws.rolling_rate_on_downhill(m, up.offset(n)),
                        t + (x - ux[n - 1]) / gap if n > 0 else None,
                        laws.rolling_jump_across_step(m, -h_jump[n - 1]) if n > 0 else None)
                       for n in range(i, -1, -1))
             found = self._zero_along(pol, t, r, pieces, leave(x, down.speed), best and best[0],
                                      state.r_slack(h, t))
             if found is not None:
-                best = (found[0], q, down, found[1])
+                best = (found[0], q, down, found[1], found[2])
         for i, (q, x) in enumerate(zip(uq, ux)):
             j = down.index_right(down.q_of(x, t))
             h = self.h_at(m, x, t, i)
             r = laws.rolling_thickness(m, self.R_at(m, x, t, j), h)
-            pieces = ((laws.rolling_rate_on_uphill(m, down.slope(n)),
+            pieces = ((laws.rolling_rate_on_uphill(m, down.offset(n)),
                        t + (dx[n] - x) / gap if n < len(dx) else None,
                        R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
             found = self._zero_along(pol, t, r, pieces, leave(x, up.speed), best and best[0],
                                      state.r_slack(h, t))
             if found is not None:
-                best = (found[0], q, up, found[1])
+                best = (found[0], q, up, found[1], found[2])
         if best is None:
             return None
-        hit, q, fam, how = best
+        hit, q, fam, how, doubt = best
         x = fam.x_of(q, hit)
-        return hit, (x if how is None else ("step", x))
+        return hit, (x if how is None else ("step", x)), doubt
 
     @staticmethod
     def _zero_along(pol, t, r, pieces, end, bound, r_slack):
@@ -181,15 +186,16 @@ class Zone:
             crossing = nxt is not None and (end is None or nxt < end)
             stop = nxt if crossing else end
             hit = decay_time(tc, r, rate)
+            doubt = pol.doubt(r_slack, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
-                    end is None or hit < end - pol.slack("t", end) - (r_slack / -rate if r_slack else 0)):
-                return None if bound is not None and hit >= bound else (hit, None)
+                    end is None or hit < end - pol.slack("t", end) - doubt):
+                return None if bound is not None and hit >= bound else (hit, None, doubt)
             if not crossing or (bound is not None and stop >= bound):
                 return None
             r += rate * (stop - tc) + jump
             tc = stop
             if pol.negative(r, "r", r):
-                return None if bound is not None and tc >= bound else (tc, "step")
+                return None if bound is not None and tc >= bound else (tc, "step", 0)
         return None
 
     def _step_at(self, pol, q) -> bool:
