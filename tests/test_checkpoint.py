@@ -150,3 +150,30 @@ def test_history_runs_are_not_checkpointed_silently():
     """to_json on a run with history=True refuses rather than dropping the history."""
     with pytest.raises(ValueError, match="history"):
         tfe.Simulation(M, r0=1, history=True).to_json()
+
+
+def test_every_float_checkpoint_of_a_long_run_loads():
+    """Checkpoints taken along 10^6 float events of the paper's run all load, and resume identically."""
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0)
+    for _ in range(20):
+        sim.run_events(50_000)
+        again = tfe.Simulation.from_json(sim.to_json())
+        assert again.step() == sim.step()
+
+
+def test_float_checkpoints_of_fuzz_scenarios_load():
+    """Float checkpoints of wide random scenarios load and go on with the same next event."""
+    import fuzzgen
+    taken = 0
+    for seed in range(1, 40):
+        sc = fuzzgen.floated(fuzzgen.scenario(seed))
+        sim = tfe.Simulation(tfe.ThickFlow(*sc["model"]), **sc["kwargs"])
+        for _ in range(4):
+            try:
+                sim.run_events(25)
+            except tfe.UnsupportedRegimeError:
+                break
+            again = tfe.Simulation.from_json(sim.to_json())
+            assert again.next_event_time() == sim.next_event_time()
+            taken += 1
+    assert taken >= 100

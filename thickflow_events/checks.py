@@ -63,9 +63,10 @@ def check_state(sim) -> None:
             _, h, _, _, r = z.edge_state(m, end, t)
             edge.check_edge(state, t, r, h, ALLOWANCE * state.r_slack(h, t))
     r, h = sim.profiles()
-    assert r.min() >= -tol("r", r.max()), f"r < 0: min r = {r.min()}"
+    value_tol = max(tol("r", r.max()), state.r_slack(h.max(), t))      # r = u - c t - k h late in a run
+    assert r.min() >= -value_tol, f"r < 0: min r = {r.min()}"
     gap = h - state.initial
-    assert gap.min() >= -tol("r", h.max()), f"h below the initial pile by {gap.min()}"
+    assert gap.min() >= -value_tol, f"h below the initial pile by {gap.min()}"
     worst = max(h.slopes(), default=m.zero)
     assert laws.above_repose(m, worst) <= tol("slope", m.theta_f), f"slope {worst} of h above theta_f"
     closed = far is not None and far.cell_period(m) is not None

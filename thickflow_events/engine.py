@@ -170,12 +170,25 @@ class Simulation:
         self._reschedule(owners)
         if queue_entries is None:
             return
-        rebuilt = sorted((kind.rank, time) for time, kind, _ in self.scheduled())
-        saved = sorted((kind.rank, time) for time, kind, _ in queue_entries)
-        if len(rebuilt) != len(saved) or any(a[0] != b[0] or not self.policy.same(a[1], b[1], "t")
-                                             for a, b in zip(saved, rebuilt)):
-            raise ValueError("checkpoint queue does not match the state it was saved with "
-                             f"(saved {saved}, the laws give {rebuilt})")
+        pol = self.policy
+        rebuilt = {id(owner): (time, kind) for time, kind, owner in self.scheduled()}
+        times = [time for time, _ in rebuilt.values()]
+        for time, kind, owner in queue_entries:
+            mine = rebuilt.pop(id(owner), None)
+            if mine is None:
+                if not pol.exact and any(pol.same(time, other, "t") for other in times):
+                    continue          # float mode: one of a cluster of simultaneous events
+                raise ValueError(f"checkpoint queue holds {kind.value} at {time}, which the state does not imply")
+            if mine[1] is kind and not pol.same(mine[0], time, "t"):
+                raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives it at {mine[0]}")
+            if mine[1] is not kind and (pol.exact or not pol.same(mine[0], time, "t") and mine[0] < time):
+                # float mode: two certificates of one owner within rounding of each other may come
+                # out in either order when recomputed; the saved one stands
+                raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives "
+                                 f"{mine[1].value} at {mine[0]}")
+        if rebuilt:
+            (time, kind), = list(rebuilt.values())[:1]
+            raise ValueError(f"checkpoint queue lacks {kind.value} at {time}, which the state implies")
         self._queue = EventQueue()
         for time, kind, owner in queue_entries:
             self._queue.push(time, kind.rank, kind, owner)
