@@ -349,16 +349,21 @@ def plan_long(rep, args, cfg, mode):
     return plan_length(args, cfg["periods"], cfg["extrapolate_from"], rate)
 
 
+def guarded(rep, figure, what, fn, *args):
+    """Run one measurement; a crash is reported as a failed check and the others still run."""
+    try:
+        fn(*args)
+    except Exception as exc:
+        traceback.print_exc()
+        rep.check(figure, f"{what} crashed: {type(exc).__name__}: {str(exc).splitlines()[-1]}", False)
+
+
 def sec_long(rep, args, cfg):
     rep.section(f"3. long run: {cfg['periods']:,} periods ({2 * cfg['periods']:,} events), no history")
     rep.line("each run in a fresh subprocess, driven by sim.step(); the checks at powers of ten are not timed")
     rep.results["long"] = {}
     for mode in ("float", "exact"):
-        try:
-            long_one(rep, args, cfg, mode)
-        except Exception as exc:             # one mode failing must not hide the other
-            traceback.print_exc()
-            rep.check("3", f"{mode} long run crashed: {type(exc).__name__}: {str(exc).splitlines()[-1]}", False)
+        guarded(rep, "3", f"{mode} long run", long_one, rep, args, cfg, mode)
 
 
 def long_one(rep, args, cfg, mode):
@@ -421,11 +426,7 @@ def sec_long_general(rep, args, cfg):
     rep.line("each run in a fresh subprocess; the checks at powers of ten are not timed")
     rep.results["long-general"] = {}
     for name, runner in (("general", long_general_one), ("cell", long_cell_one)):
-        try:
-            runner(rep, args, cfg, tfe)
-        except Exception as exc:             # one run failing must not hide the other
-            traceback.print_exc()
-            rep.check("3b", f"float {name} long run crashed: {type(exc).__name__}: {str(exc).splitlines()[-1]}", False)
+        guarded(rep, "3b", f"float {name} long run", runner, rep, args, cfg, tfe)
 
 
 def probe_rate(rep, key, mode, sim_options):

@@ -76,6 +76,31 @@ def _meet(boundary, t, q, family, policy):
     return meeting_time(x, boundary.speed, family.x_of(q, t), family.speed, t, policy.slack("t", t))
 
 
+def _arrival(boundary, state, t, family, q, kind):
+    """The certificate of the break at coordinate q of ``family`` reaching ``boundary``: ``(time, kind)`` or None."""
+    if q is None:
+        return None
+    when = _meet(boundary, t, q, family, state.policy)
+    return None if when is None else (when, kind)
+
+
+def _emit_uphill(state, z, t, x, h, deficit, continuous):
+    """A lower edge at x emits into its zone the uphill segment through height h with this deficit.
+
+    ``continuous``: h is continuous at this edge (a front), so a slope within rounding of the one
+    already emitted is the same segment; a far boundary may emit a step of h at an unchanged slope.
+    Returns ``(emitted, touched)``: the slope when it is a new one (a new uphill break), else None,
+    and the upper edge when that break is the only one (its certificate then changes).
+    """
+    m = state.model
+    up = z.up
+    slope = laws.slope_from_deficit(m, deficit)
+    if (continuous and state.policy.same_slope(slope, up.slope(0))) or not up.emit_lower(
+            up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x, deficit):
+        return None, []
+    return slope, ([z.upper] if len(up.breaks) <= 1 else [])
+
+
 def _carries_step(state, up, end):
     """True when the uphill break at this end of the family is a step in h (a jump of w)."""
     if not up.breaks:
@@ -189,10 +214,7 @@ class InflowWall(Boundary):
     def certificate(self, state, t):
         """The next uphill break to reach the wall."""
         z = self.zone
-        if z is None or not z.up.breaks:
-            return None
-        when = _meet(self, t, z.up.highest, z.up, state.policy)
-        return None if when is None else (when, K.UPHILL_AT_WALL)
+        return None if z is None else _arrival(self, state, t, z.up, z.up.highest, K.UPHILL_AT_WALL)
 
     def fire(self, state, kind, t):
         """An uphill break reached the wall, which emits a downhill break (a jump for a step of h)."""
@@ -264,15 +286,8 @@ class Front(Boundary):
                        f"the laws cover a front over continuous ground")
         self.ahead = g_slope
         self.trail = None
-        D_new = laws.front_emitted_deficit(m, s, g_slope)
-        sigma = laws.slope_from_deficit(m, D_new)
-        up = z.up
-        if not pol.same_slope(sigma, up.slope(0)) and up.emit_lower(
-                up.q_of(x, t), sigma, laws.uphill_invariant(m, g_val, t), t, x, D_new):
-            emitted = sigma
-            if len(up.breaks) <= 1:
-                touched.append(z.upper)
-        return emitted, touched
+        emitted, more = _emit_uphill(state, z, t, x, g_val, laws.front_emitted_deficit(m, s, g_slope), True)
+        return emitted, touched + more
 
     def law_speed(self, state, t):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``."""
@@ -455,26 +470,13 @@ class _FarBoundary(Boundary):
         return Fired(self.arrival_kind, self.at, emitted, touched, gone=tuple(gone) + more_gone)
 
     def _emit(self, state, t, deficit, h):
-        z = self.zone
-        m = state.model
-        up = z.up
-        x = self.at
-        touched = [self, z]
-        emitted = None
-        slope = laws.slope_from_deficit(m, deficit)
-        if up.emit_lower(up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x, deficit):
-            emitted = slope
-            if len(up.breaks) <= 1:
-                touched.append(z.upper)
-        return emitted, touched
+        emitted, more = _emit_uphill(state, self.zone, t, self.at, h, deficit, False)
+        return emitted, [self, self.zone] + more
 
     def certificate(self, state, t):
         """The next downhill break to reach this boundary."""
         z = self.zone
-        if z is None or not z.down.breaks:
-            return None
-        when = _meet(self, t, z.down.lowest, z.down, state.policy)
-        return None if when is None else (when, self.downhill_kind)
+        return None if z is None else _arrival(self, state, t, z.down, z.down.lowest, self.downhill_kind)
 
     def cell_period(self, model):
         """The period of the exact solution once one zone spans the cell (None: not a cell)."""
