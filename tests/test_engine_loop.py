@@ -103,3 +103,66 @@ def test_float_check_has_no_false_alarm_on_a_sliver():
     r, h = sim.profiles()
     widths = [b - a for a, b in zip(h.breakpoints, h.breakpoints[1:])]
     assert min(widths) > 1e-9
+
+
+NEAR_CRITICAL = [(-3000.0, 0.0), (0.0, 3000.0 * 0.5 * (1 - 1e-3))]
+
+
+def _a_to_b_time():
+    """When the regime-A front over a near-critical pile turns to B, and the rounding of that time."""
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, pile=NEAR_CRITICAL)
+    (when, kind, owner), = sim.scheduled()
+    assert kind is tfe.EventKind.FRONT_A_TO_B
+    return when, owner.doubt
+
+
+def test_float_run_until_neither_overshoots_nor_turns_time_back():
+    """Float ties are taken by rank only among events at or before run_until's time; time never goes back."""
+    t_ab, doubt = _a_to_b_time()
+    stop = t_ab + doubt / 2                 # within the tie window of the switch, but after it
+    assert stop > t_ab
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), inflow=[(0.0, 1.0), (stop, 1.0), (stop, 0.0)],
+                         pile=NEAR_CRITICAL)
+    events = sim.run_until(t_ab)
+    assert [e.kind for e in events] == [tfe.EventKind.FRONT_A_TO_B] and all(e.time <= t_ab for e in events)
+    assert sim.time == t_ab
+    assert sim.step().kind is tfe.EventKind.POURING_STOPPED and sim.time >= t_ab
+
+
+def test_float_event_just_after_a_decay_does_not_crash_the_run():
+    """An inflow change a hair after a front's A-to-B switch runs on (no event scheduled in the past)."""
+    t_ab, doubt = _a_to_b_time()
+    later = t_ab + 1e-3
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), inflow=[(0.0, 1.0), (later, 1.0), (later, 1.5)],
+                         pile=NEAR_CRITICAL)
+    kinds = [e.kind for e in sim.run_events(4)]
+    assert kinds[:2] == [tfe.EventKind.FRONT_A_TO_B, tfe.EventKind.INFLOW_CHANGE]
+
+
+def test_float_open_edge_reaches_its_steady_state_when_exact_does():
+    """A downhill break leaving over the edge re-emits the same slope: no spurious break, no late steady state."""
+    kw = dict(inflow=[(0, 2), (10, 2), (20, 0), (25, 0), (25, 1), (40, 3)])
+    exact = [e for e in tfe.Simulation(M, **kw, far=tfe.OpenEdge(at=-12)).events()]
+    approx = [e for e in tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), far=tfe.OpenEdge(at=-12.0),
+                                        inflow=[(float(a), float(b)) for a, b in kw["inflow"]]).events()]
+    assert [e.kind for e in approx] == [e.kind for e in exact]
+    assert approx[-1].kind is tfe.EventKind.STEADY_STATE
+    assert approx[-1].time == pytest.approx(float(exact[-1].time), rel=1e-12)
+
+
+def test_next_event_time_never_reports_an_event_that_changes_nothing():
+    """Every time next_event_time() reports is the time of the event step() then returns."""
+    import fuzzgen
+    for seed in (2, 4, 44, 57):
+        for sc in (fuzzgen.scenario(seed), fuzzgen.floated(fuzzgen.scenario(seed))):
+            sim = tfe.Simulation(tfe.ThickFlow(*sc["model"]), **sc["kwargs"])
+            for _ in range(200):
+                when = sim.next_event_time()
+                try:
+                    ev = sim.step()
+                except tfe.UnsupportedRegimeError:
+                    break
+                assert (when is None) == (ev is None)
+                if ev is None:
+                    break
+                assert ev.time >= when and (sim.exact is False or ev.time == when)

@@ -93,10 +93,14 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     and the upper edge when that break is the only one (its certificate then changes).
     """
     m = state.model
+    pol = state.policy
     up = z.up
     slope = laws.slope_from_deficit(m, deficit)
-    if (continuous and state.policy.same_slope(slope, up.slope(0))) or not up.emit_lower(
-            up.q_of(x, t), slope, laws.uphill_invariant(m, h, t), t, x, deficit):
+    q = up.q_of(x, t)
+    value = laws.uphill_invariant(m, h, t)
+    if pol.same_slope(slope, up.slope(0)) and (continuous or pol.same(up.value(0, q), value, "r")):
+        return None, []                   # the same segment, within rounding in float mode
+    if not up.emit_lower(q, slope, value, t, x, deficit):
         return None, []
     return slope, ([z.upper] if len(up.breaks) <= 1 else [])
 
@@ -133,6 +137,8 @@ class Boundary:
     path_kind = ""
     #: its regime (fronts and tails only)
     regime = None
+    #: whether its zone can reach a steady state against it (the open edge)
+    has_steady_state = False
 
     def __init__(self, x0, t0, speed, track: bool = False):
         self.zone = None
@@ -181,6 +187,10 @@ class Boundary:
         """A certificate this lower edge adds to its zone's interior ones (None by default)."""
         return None
 
+    def can_fire(self, state, kind) -> bool:
+        """True when an event of ``kind`` is one this owner could fire in its present state."""
+        return False
+
     def check_edge(self, state, t, r, h, tol) -> None:
         """Assert this edge's law on the zone's side: ``r`` and ``h`` there, ``tol`` the allowance of r."""
 
@@ -223,7 +233,10 @@ class InflowWall(Boundary):
         step = _carries_step(state, z.up, -1)
         z.up.absorb_upper(t, zero)
         emitted, touched = self.emit(state, t, jump=step)
-        return Fired(K.UPHILL_AT_WALL, zero, emitted, touched + [self, z])
+        return Fired(K.UPHILL_AT_WALL, zero, emitted, touched + [self, z, z.lower])
+
+    def can_fire(self, state, kind) -> bool:
+        return kind is K.UPHILL_AT_WALL and self.zone is not None and bool(self.zone.up.breaks)
 
     def refuse_freezing(self, state, t) -> None:
         r0 = state.inflow.right(t)
@@ -326,7 +339,7 @@ class Front(Boundary):
             when = decay_time(t, r_minus, rate)
             if when is not None:
                 best = _earlier(best, (when, K.FRONT_A_TO_B), pol)
-                doubt = pol.doubt(state.r_slack(h, t), rate, when)
+                doubt = state.r_doubt(h, t, rate, when)
         else:
             if self.regime is not Regime.B:
                 nxt = None
@@ -361,7 +374,21 @@ class Front(Boundary):
             state.paths.close(self, t)
             return state.far.receive(state, z, t, gone=(self,))
         emitted, touched = self.settle(state, t)
+        if kind is K.DOWNHILL_AT_FRONT or kind is K.UPHILL_AT_FRONT:
+            touched.append(z.upper)               # it may have read the break just absorbed
         return Fired(kind, x, emitted, touched)
+
+    def can_fire(self, state, kind) -> bool:
+        z, regime = self.zone, self.regime
+        if kind is K.DOWNHILL_AT_FRONT:
+            return regime is not Regime.A and bool(z.down.breaks)
+        if kind is K.UPHILL_AT_FRONT:
+            return regime is Regime.RETREAT and bool(z.up.breaks)
+        if kind is K.FRONT_A_TO_B:
+            return regime is Regime.A
+        if kind is K.FRONT_AT_STATIC_BREAK:
+            return regime is not Regime.RETREAT
+        return state.far is not None and kind is state.far.arrival_kind
 
     def check_edge(self, state, t, r, h, tol) -> None:
         if self.regime is Regime.A:
@@ -426,7 +453,7 @@ class Tail(Boundary):
             if when is not None:
                 best = _earlier(best, (when, K.TAIL_A_TO_B), pol)
                 if best[1] is K.TAIL_A_TO_B:
-                    self.doubt = pol.doubt(state.r_slack(h, t), rate, when)
+                    self.doubt = state.r_doubt(h, t, rate, when)
         return best
 
     def fire(self, state, kind, t):
@@ -440,7 +467,15 @@ class Tail(Boundary):
             z.down.absorb_upper(t, x)
         else:
             self.regime = Regime.B
-        return Fired(kind, x, None, self.settle(state, t))
+        return Fired(kind, x, None, self.settle(state, t) + [z.lower])
+
+    def can_fire(self, state, kind) -> bool:
+        z = self.zone
+        if kind is K.UPHILL_AT_TAIL:
+            return bool(z.up.breaks)
+        if kind is K.DOWNHILL_AT_TAIL:
+            return self.regime is Regime.B and bool(z.down.breaks)
+        return kind is K.TAIL_A_TO_B and self.regime is Regime.A
 
     def check_edge(self, state, t, r, h, tol) -> None:
         if self.regime is Regime.B:
@@ -478,6 +513,9 @@ class _FarBoundary(Boundary):
         z = self.zone
         return None if z is None else _arrival(self, state, t, z.down, z.down.lowest, self.downhill_kind)
 
+    def can_fire(self, state, kind) -> bool:
+        return kind is self.downhill_kind and self.zone is not None and bool(self.zone.down.breaks)
+
     def cell_period(self, model):
         """The period of the exact solution once one zone spans the cell (None: not a cell)."""
         return None
@@ -503,7 +541,7 @@ class _FarBoundary(Boundary):
         self.bank(state, t)
         z.down.absorb_lower(t, self.at)
         emitted, touched, gone = self.settle(state, t)
-        return Fired(kind, self.at, emitted, touched, gone=gone)
+        return Fired(kind, self.at, emitted, touched + [z.upper], gone=gone)
 
 
 class OpenEdgeBoundary(_FarBoundary):
@@ -514,6 +552,7 @@ class OpenEdgeBoundary(_FarBoundary):
 
     __slots__ = ("done", "since", "r_since", "steady")
     path_kind = "edge"
+    has_steady_state = True
     arrival_kind = K.FRONT_AT_EDGE
     downhill_kind = K.DOWNHILL_AT_EDGE
 
@@ -617,23 +656,37 @@ class ClosedWallBoundary(_FarBoundary):
 class InflowSchedule:
     """The pouring schedule r0(t): it owns the events at its breakpoints (MODEL.md 3.1, 3.3)."""
 
-    __slots__ = ("version", "doubt")
+    __slots__ = ("version", "doubt", "done")
 
-    def __init__(self):
+    def __init__(self, done):
         self.version = 0
         self.doubt = 0
+        self.done = done
 
     def where(self, t):
         return 0 * t
 
     def certificate(self, state, t):
-        """The next breakpoint of the schedule after t (the schedule keeps no redundant point)."""
-        times = state.inflow.breakpoints
-        i = bisect_right(times, t)
-        return (times[i], K.INFLOW_CHANGE) if i < len(times) else None
+        """The first breakpoint after ``done`` (the last one handled) at which something happens.
+
+        With nothing rolling at the wall, a breakpoint where r0 stays 0 and does not ramp up
+        changes nothing, and is passed over.
+        """
+        f = state.inflow
+        times = f.breakpoints
+        quiet = state.wall_zone is None
+        for i in range(bisect_right(times, self.done), len(times)):
+            b = times[i]
+            if not (quiet and f.right(b) == 0 and not f.slope(b) > 0):
+                return (b, K.INFLOW_CHANGE)
+        return None
+
+    def can_fire(self, state, kind) -> bool:
+        return kind is K.INFLOW_CHANGE
 
     def fire(self, state, kind, t):
         """r0 jumps or changes slope at t: the wall emits, the pouring stops, or a zone is born."""
+        self.done = t
         f = state.inflow
         before, after = f.left(t), f.right(t)
         z = state.wall_zone

@@ -173,22 +173,29 @@ class Simulation:
         pol = self.policy
         rebuilt = {id(owner): (time, kind) for time, kind, owner in self.scheduled()}
         times = [time for time, _ in rebuilt.values()]
+        seen = set()
         for time, kind, owner in queue_entries:
+            if id(owner) in seen:
+                raise ValueError(f"checkpoint queue holds a second entry ({kind.value} at {time}) for one owner")
+            seen.add(id(owner))
+            if not owner.can_fire(self._state, kind):
+                raise ValueError(f"checkpoint queue holds {kind.value} at {time}, which its owner cannot fire now")
             mine = rebuilt.pop(id(owner), None)
-            if mine is None:
-                if not pol.exact and any(pol.same(time, other, "t") for other in times):
-                    continue          # float mode: one of a cluster of simultaneous events
-                raise ValueError(f"checkpoint queue holds {kind.value} at {time}, which the state does not imply")
-            if mine[1] is kind and not pol.same(mine[0], time, "t"):
-                raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives it at {mine[0]}")
-            if mine[1] is not kind and (pol.exact or not pol.same(mine[0], time, "t") and mine[0] < time):
-                # float mode: two certificates of one owner within rounding of each other may come
-                # out in either order when recomputed; the saved one stands
-                raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives "
-                                 f"{mine[1].value} at {mine[0]}")
-        if rebuilt:
-            (time, kind), = list(rebuilt.values())[:1]
-            raise ValueError(f"checkpoint queue lacks {kind.value} at {time}, which the state implies")
+            if mine is not None and mine[1] is kind:
+                if not pol.same(mine[0], time, "t"):
+                    raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives it at {mine[0]}")
+                continue
+            # float mode: certificates within rounding of each other, at one instant, may come out
+            # with another kind (or none) when recomputed; a saved entry of that instant stands
+            if pol.exact or not any(pol.same(time, other, "t") for other in times):
+                got = "nothing" if mine is None else f"{mine[1].value} at {mine[0]}"
+                raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives {got}")
+        saved_times = [time for time, _, _ in queue_entries]
+        extra = [(time, kind, owner) for time, kind, owner in self.scheduled() if id(owner) in rebuilt]
+        for time, kind, _ in extra:
+            if pol.exact or not any(pol.same(time, other, "t") for other in saved_times):
+                raise ValueError(f"checkpoint queue lacks {kind.value} at {time}, which the state implies")
+        queue_entries = list(queue_entries) + extra
         self._queue = EventQueue()
         for time, kind, owner in queue_entries:
             self._queue.push(time, kind.rank, kind, owner)
@@ -270,7 +277,7 @@ class Simulation:
             entry = queue.peek()
             if entry is None or (limit is not None and entry[0] > limit):
                 return None
-            entry = queue.pop() if self.exact else queue.pop_by_rank(self._tie_window)
+            entry = queue.pop() if self.exact else queue.pop_by_rank(self._tie_window, limit)
             t, _, _, kind, owner, _ = entry
             if t < self.time:                    # float: simultaneous events, taken by rank
                 t = self.time
@@ -304,7 +311,7 @@ class Simulation:
             cert = owner.certificate(state, t)
             if cert is not None:
                 when, kind = cert
-                queue.push(pol.not_before(when, t), kind.rank, kind, owner)
+                queue.push(pol.not_before(when, t, owner.doubt), kind.rank, kind, owner)
 
     def _progress(self, t, kind, x) -> None:
         """Turn a lack of progress in time into an error: too many events at one instant."""

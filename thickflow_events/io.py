@@ -88,7 +88,7 @@ def to_json(sim) -> str:
         "backend": m.backend,
         "model": {"v": _num(m.v), "v_u": _num(m.v_u), "theta_f": _num(m.theta_f)},
         "inflow": {"points": [[_num(p) for p in pt] for pt in state.inflow.points],
-                   "constant": _num(state.inflow.constant_left)},
+                   "constant": _num(state.inflow.constant_left), "done": _num(state.schedule.done)},
         "initial": {"points": [[_num(p) for p in pt] for pt in state.initial.points],
                     "constant": _num(state.initial.constant_left)},
         "static": {"xs": [_num(x) for x in g.xs], "left": [_num(x) for x in g.left],
@@ -100,10 +100,16 @@ def to_json(sim) -> str:
         "options": {"check": sim.options["check"], "fast": sim.options["fast"]},
         "zones": [{"up": _family(z.up), "down": _family(z.down), "lower": _edge(z.lower),
                    "upper": "wall" if state.is_wall(z.upper) else _edge(z.upper)} for z in state.zones],
-        "queue": [{"time": _num(when), "kind": kind.value, "owner": _owner_name(state, owner)}
-                  for when, kind, owner in sim.scheduled()],
+        "queue": [_entry(state, when, kind, owner) for when, kind, owner in sim.scheduled()],
     }
     return json.dumps(data)
+
+
+def _entry(state, when, kind, owner) -> dict:
+    out = {"time": _num(when), "kind": kind.value, "owner": _owner_name(state, owner)}
+    if kind is EventKind.DETACHMENT and not isinstance(owner.split_at, tuple):
+        out["x"] = _num(owner.split_at)          # where, as the run computed it (float: to the bit)
+    return out
 
 
 def _owner_name(state, owner):
@@ -237,6 +243,13 @@ def _derive(sim, zones, field_of):
     """Recompute every edge's speed by the laws, and check the saved anchors and trails against them."""
     state = sim.state
     t = sim.time
+    far = state.far
+    if sim.spills and far.since is not None:
+        if far.zone is None:
+            raise ValueError("checkpoint field far.outflow.since is set but no zone reaches the edge")
+        r = far.edge_r(state, far.since)
+        if not sim.policy.same(far.r_since, r, "r"):
+            raise ValueError(f"checkpoint field far.outflow.r = {far.r_since}: r at the edge was {r} then")
     for z, f in zip(zones, field_of):
         for end, edge, role in ((0, z.lower, "lower"), (-1, z.upper, "upper")):
             if edge is state.far or state.is_wall(edge):
@@ -304,6 +317,10 @@ def from_json(cls, text: str):
                mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
                check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
     state = sim.state
+    done = rd.num(_get(_get(data, "inflow", "inflow", dict), "done", "inflow.done"), "inflow.done")
+    if not done <= sim.time:
+        raise ValueError(f"checkpoint field inflow.done = {done} is after the checkpoint's time {sim.time}")
+    state.schedule.done = done
     zones, fields = [], []
     saved = _get(data, "zones", "zones", list)
     lower_kinds = ("front",) if far is None else ("front", far.path_kind)
@@ -334,12 +351,18 @@ def from_json(cls, text: str):
         kind = kinds.get(_get(e, "kind", f"{f}.kind"))
         if kind is None:
             raise ValueError(f"checkpoint field {f}.kind is not an event kind (got {e.get('kind')!r})")
-        entries.append((when, kind, _get(e, "owner", f"{f}.owner", list), f))
+        entries.append((when, kind, _get(e, "owner", f"{f}.owner", list), f, rd.opt(e.get("x"), f"{f}.x")))
     try:
         state.zones[:] = zones
         _derive(sim, zones, fields)
         sim._check()
-        sim.restore_zones(zones, [(when, kind, _owner(state, ref, f"{f}.owner")) for when, kind, ref, f in entries])
+        owners = [_owner(state, ref, f"{f}.owner") for _, _, ref, f, _ in entries]
+        sim.restore_zones(zones, [(when, kind, owner) for (when, kind, _, _, _), owner in zip(entries, owners)])
+        for (_, kind, _, f, x), owner in zip(entries, owners):
+            if x is not None and kind is EventKind.DETACHMENT:
+                if owner.split_at is not None and not sim.policy.same(x, owner.split_at, "x"):
+                    raise ValueError(f"checkpoint field {f}.x = {x}: the state detaches at {owner.split_at}")
+                owner.split_at = x
     except (AssertionError, UnsupportedRegimeError, ArithmeticError, IndexError, TypeError) as exc:
         raise ValueError(f"checkpoint state breaks an invariant: {exc}") from None
     return sim

@@ -55,6 +55,7 @@ __all__ = [
     "front_regime_B_speed_from_excess",
     "speed_ratio",
     "above_repose",
+    "relative_slope",
     "static_slope",
     "slope_deficit",
     "slope_excess",
@@ -301,6 +302,11 @@ def speed_ratio(model):
     return model.v / model.v_u
 
 
+def relative_slope(model, slope):
+    """``slope / theta_f``: a slope in units of the repose slope (the paper's Fig. 3)."""
+    return slope / model.theta_f
+
+
 def above_repose(model, slope):
     """``slope - theta_f``: how far a static slope lies above the repose slope (> 0 cannot stand)."""
     return slope - model.theta_f
@@ -445,13 +451,7 @@ def tail_speed(model, regime, deficit, excess):
     """A tail's speed in its regime (MODEL.md 3.3): -v in A, the regime-B law otherwise."""
     if regime is Regime.A:
         return tail_regime_A_speed(model)
-    r_x = rolling_slope(model, deficit, excess)
-    rounding = model.policy.threshold(abs(excess) + abs(model.k * deficit))
-    if not r_x < 0 and r_x <= rounding and rounding:
-        # float mode: r_x is 0 within rounding, its sign lost in E + k D; below the tail r falls
-        # to 0 over a vanishing slope, and the tail runs down as fast as the law allows
-        r_x = -rounding
-    return tail_regime_B_speed(model, deficit, r_x)
+    return tail_regime_B_speed(model, deficit, rolling_slope(model, deficit, excess))
 
 
 def rolling_jump_across_step(model, h_jump):

@@ -518,12 +518,11 @@ def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2
     """
     fig, ax = _axes(ax, figsize)
     runs, two = slope_runs(model, r0, periods)
-    theta = model.theta_f
     for i, (a, b) in enumerate(two):
         ax.axvspan(float(a), float(b), color="0.85", gid="two slopes",
                    label="h has two slopes" if i == 0 else "_nolegend_")
     for i, (s, a, b) in enumerate(runs):
-        y = float(s / theta)
+        y = float(laws.relative_slope(model, s))
         ax.plot([float(a), float(b)], [y, y], color="black", linewidth=1.5, gid="slope",
                 label="theta / theta_f (engine)" if i == 0 else "_nolegend_")
     t_end = float(max((b for _, _, b in runs), default=1))
@@ -533,7 +532,7 @@ def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2
         from .analytic import PouringSolution
         sol = PouringSolution.from_model(model, r0)
         ts = np.linspace(t_end / 50, t_end, 200)
-        ax.plot(ts, [1 - sol.slope_deficit_asymptotic(float(t)) / float(theta) for t in ts],
+        ax.plot(ts, [1 - float(laws.relative_slope(model, sol.slope_deficit_asymptotic(float(t)))) for t in ts],
                 color="tab:green", linestyle=":", gid="eq13", label="eq. (13), long times (paper)")
     ax.set_xlim(0, t_end)
     ax.set_xlabel("t")

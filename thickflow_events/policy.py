@@ -24,7 +24,7 @@ scales it to its own problem with ``for_run``. The engine asks it, it never writ
 
 from __future__ import annotations
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -37,6 +37,9 @@ LAW_ROUNDING = 1e-8
 #: Relative allowance when a slope is compared with a threshold that decides a regime (R_x against
 #: k theta_f): late in a long run the physics lies in differences of 1e-12 and less, so it stays tight.
 THRESHOLD_ROUNDING = 1e-12
+
+#: The relative rounding of r = u - c t - k h against the size of its terms: a few hundred ulps.
+R_ROUNDING = 1e-13
 
 #: The largest rounding of a decay time (r / rate), relative to the time: beyond it two events are
 #: distinct whatever the rounding of r.
@@ -70,7 +73,7 @@ class ExactPolicy:
         """The allowance for comparing a slope with the regime threshold ``value``: always 0."""
         return 0
 
-    def doubt(self, r_slack, rate, when):
+    def doubt(self, magnitude, rate, when):
         """The rounding of the time at which r decays to 0 at ``rate``: none."""
         return 0
 
@@ -90,7 +93,7 @@ class ExactPolicy:
         """``value < 0``."""
         return value < 0
 
-    def not_before(self, when, now):
+    def not_before(self, when, now, doubt=0):
         """A certificate's time. In exact mode it can never be before now."""
         if when < now:
             raise AssertionError(f"an event scheduled at {when}, before the current time {now}")
@@ -138,10 +141,13 @@ class FloatPolicy:
         """The allowance for comparing a slope with the regime threshold ``value`` (a few ulps)."""
         return THRESHOLD_ROUNDING * abs(value)
 
-    def doubt(self, r_slack, rate, when) -> float:
-        """The rounding of the time ``when`` at which r decays to 0 at ``rate`` (< 0): r's rounding
-        ``r_slack`` over the rate, but never more than ``DOUBT_LIMIT`` of the time itself."""
-        return min(r_slack / -rate, DOUBT_LIMIT * max(abs(when), self.scales["t"]))
+    def doubt(self, magnitude, rate, when) -> float:
+        """The rounding of the time ``when`` at which r decays to 0 at ``rate`` (< 0).
+
+        r is computed from terms of size ``magnitude`` (``laws.rolling_magnitude``), so it is known
+        to ``R_ROUNDING * magnitude``; over the rate that is the rounding of the time, never more
+        than ``DOUBT_LIMIT`` of the time itself."""
+        return min(R_ROUNDING * magnitude / -rate, DOUBT_LIMIT * max(abs(when), self.scales["t"]))
 
     def same(self, a, b, what: str) -> bool:
         """True when a and b differ by no more than rounding."""
@@ -159,10 +165,11 @@ class FloatPolicy:
         """True when value is below minus rounding (of a quantity of size ``scale``)."""
         return value < -self.slack(what, scale)
 
-    def not_before(self, when, now):
-        """A certificate's time, clamped to now when rounding put it just before."""
+    def not_before(self, when, now, doubt=0):
+        """A certificate's time, clamped to now when rounding (and the certificate's own ``doubt``)
+        put it just before."""
         if when < now:
-            if now - when > self.slack("t", now):
+            if now - when > self.slack("t", now) + doubt:
                 raise AssertionError(f"an event scheduled at {when}, before the current time {now}")
             return now
         return when

@@ -82,9 +82,10 @@ class EventQueue:
             self._entries.pop(0)
         return e
 
-    def pop_by_rank(self, window):
+    def pop_by_rank(self, window, limit=None):
         """Float mode: among the live entries whose time lies within ``window(first, entry)`` of the
-        first one's, remove and return the one of lowest rank (then earliest scheduled).
+        first one's (and not after ``limit``), remove and return the one of lowest rank (then
+        earliest scheduled).
 
         Runtime complexity: O(k log n) for k entries in the window.
         """
@@ -93,7 +94,7 @@ class EventQueue:
             return None
         best = first
         for e in self._entries.islice(1):
-            if e[0] > first[0] + window(first, e):
+            if e[0] > first[0] + window(first, e) or (limit is not None and e[0] > limit):
                 break
             if e[4].version == e[5] and (e[1], e[2]) < (best[1], best[2]):
                 best = e

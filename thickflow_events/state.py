@@ -65,7 +65,7 @@ class RunState:
         self.zones = []
         zero = model.zero
         self.wall = InflowWall(zero, zero, zero, track)
-        self.schedule = InflowSchedule()
+        self.schedule = InflowSchedule(zero)
         self.paths = PathRecorder(track)
 
     # --- zones ---------------------------------------------------------------------------------
@@ -174,6 +174,10 @@ class RunState:
             if pol.same(mark, x, "x"):
                 return mark
         return x
+
+    def r_doubt(self, h, t, rate, when):
+        """The rounding of the time ``when`` at which r, near height h at time t, decays at ``rate``."""
+        return self.policy.doubt(laws.rolling_magnitude(self.model, h, t), rate, when)
 
     def r_slack(self, h, t):
         """The rounding allowance of r = u - c t - k h at height h and time t (0 in exact mode)."""

@@ -150,7 +150,7 @@ class Zone:
                        laws.rolling_jump_across_step(m, -h_jump[n - 1]) if n > 0 else None)
                       for n in range(i, -1, -1))
             found = self._zero_along(pol, t, r, pieces, leave(x, down.speed), best and best[0],
-                                     state.r_slack(h, t))
+                                     laws.rolling_magnitude(m, h, t))
             if found is not None:
                 best = (found[0], q, down, found[1], found[2])
         for i, (q, x) in enumerate(zip(uq, ux)):
@@ -161,7 +161,7 @@ class Zone:
                        t + (dx[n] - x) / gap if n < len(dx) else None,
                        R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
             found = self._zero_along(pol, t, r, pieces, leave(x, up.speed), best and best[0],
-                                     state.r_slack(h, t))
+                                     laws.rolling_magnitude(m, h, t))
             if found is not None:
                 best = (found[0], q, up, found[1], found[2])
         if best is None:
@@ -171,22 +171,22 @@ class Zone:
         return hit, (x if how is None else ("step", x)), doubt
 
     @staticmethod
-    def _zero_along(pol, t, r, pieces, end, bound, r_slack):
+    def _zero_along(pol, t, r, pieces, end, bound, magnitude):
         """Follow r along one break from time t; return (time, how) of its first zero, or None.
 
         ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
         crossing (None: none before the break leaves) and the jump of r there. ``end`` is when the
         break meets an edge of its zone (a zero then does not count); ``bound`` is the earliest zero
         already found elsewhere. ``how`` is None, or "step" when a crossing drops r below 0 at once.
-        In float mode a zero within rounding of ``end`` (the rounding of r, ``r_slack``, over the
-        rate at which r falls) is the edge's own zero, not a detachment.
+        In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
+        size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment.
         """
         tc = t
         for rate, nxt, jump in pieces:
             crossing = nxt is not None and (end is None or nxt < end)
             stop = nxt if crossing else end
             hit = decay_time(tc, r, rate)
-            doubt = pol.doubt(r_slack, rate, hit) if hit is not None else 0
+            doubt = pol.doubt(magnitude, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
                     end is None or hit < end - pol.slack("t", end) - doubt):
                 return None if bound is not None and hit >= bound else (hit, None, doubt)
@@ -204,6 +204,14 @@ class Zone:
         lo = up.index_left(q - pol.slack("x", q))
         hi = up.index_right(q + pol.slack("x", q))
         return any(pol.positive(abs(up.jump(i)), "r", up.value(i, up.breaks[i])) for i in range(lo, hi))
+
+    def can_fire(self, state, kind) -> bool:
+        """True when an event of ``kind`` is one this zone could fire in its present state."""
+        if kind is EventKind.ZONE_FROZEN:
+            return True
+        if kind is EventKind.DETACHMENT:
+            return bool(self.up.breaks or self.down.breaks)
+        return kind is EventKind.STEADY_STATE and self.lower.has_steady_state
 
     # --- firing --------------------------------------------------------------------------------
 
@@ -246,7 +254,7 @@ class Zone:
         r_above = new.edge_state(m, 0, t)[4]
         front.regime = Regime.A if pol.positive(r_above, "r", h) else Regime.B
         emitted, more = front.settle(state, t)
-        return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self])
+        return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower])
 
     def _freeze(self, state, t):
         """The edges of the zone met: it vanishes, and everything it covered is static (MODEL.md 3.3)."""
@@ -267,4 +275,6 @@ class Zone:
         for b in (self.lower, self.upper):
             b.detach_from_zone(state, t)
         touched = [above.lower] if above is not None else []
+        if state.is_wall(self.upper):
+            touched.append(state.schedule)            # its next breakpoint may now change nothing
         return Fired(EventKind.ZONE_FROZEN, x, None, touched, gone=(self, self.lower, self.upper))
