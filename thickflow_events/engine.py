@@ -285,11 +285,11 @@ class Simulation:
             self._cache = None
             try:
                 fired = owner.fire(state, kind, t)
+                for gone in fired.gone:
+                    queue.invalidate(gone)
+                self._reschedule(o for o in fired.touched if o not in fired.gone)
             except UnsupportedRegimeError as exc:
                 raise exc.at(t, owner.where(t)) from None
-            for gone in fired.gone:
-                queue.invalidate(gone)
-            self._reschedule(o for o in fired.touched if o not in fired.gone)
             if fired.kind is None:
                 continue
             self._progress(t, fired.kind, fired.x)

@@ -24,6 +24,8 @@ scales it to its own problem with ``for_run``. The engine asks it, it never writ
 
 from __future__ import annotations
 
+from .errors import UnsupportedRegimeError
+
 __all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
@@ -170,7 +172,10 @@ class FloatPolicy:
         put it just before."""
         if when < now:
             if now - when > self.slack("t", now) + doubt:
-                raise AssertionError(f"an event scheduled at {when}, before the current time {now}")
+                raise UnsupportedRegimeError(
+                    law="float number policy (MODEL.md 3.6)",
+                    detail=f"an event falls at {when}, before the current time {now}: rounding has "
+                           f"let the state drift past it; run this scenario in exact arithmetic")
             return now
         return when
 
