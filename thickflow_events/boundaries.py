@@ -98,7 +98,7 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     slope = laws.slope_from_deficit(m, deficit)
     q = up.q_of(x, t)
     value = laws.uphill_invariant(m, h, t)
-    if pol.same_slope(slope, up.slope(0)) and (continuous or pol.same(up.value(0, q), value, "r")):
+    if pol.same_offset(deficit, up.offset(0)) and (continuous or pol.same(up.value(0, q), value, "r")):
         return None, []                   # the same segment, within rounding in float mode
     if not up.emit_lower(q, slope, value, t, x, deficit):
         return None, []
@@ -212,7 +212,7 @@ class InflowWall(Boundary):
         down = z.down
         E = laws.wall_emitted_excess(m, z.up.offset(-1), state.inflow.slope(t))
         R_x = laws.slope_from_excess(m, E)
-        if not jump and state.policy.same_slope(R_x, down.slope(-1)):
+        if not jump and state.policy.same_offset(E, down.offset(-1)):
             return None, []
         zero = m.zero
         value = laws.wall_invariant(m, state.inflow.right(t), z.h_at(m, zero, t, -1), t)

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -39,6 +39,10 @@ LAW_ROUNDING = 1e-8
 #: Relative allowance when a slope is compared with a threshold that decides a regime (R_x against
 #: k theta_f): late in a long run the physics lies in differences of 1e-12 and less, so it stays tight.
 THRESHOLD_ROUNDING = 1e-12
+
+#: The rounding of an offset from the repose slope that was computed from a slope: a few ulps of
+#: theta_f. Two emissions closer than this (and than SLOPE_ROUNDING of themselves) are one.
+OFFSET_ROUNDING = 1e-15
 
 #: The relative rounding of r = u - c t - k h against the size of its terms: a few hundred ulps.
 R_ROUNDING = 1e-13
@@ -84,6 +88,10 @@ class ExactPolicy:
         return a == b
 
     def same_slope(self, a, b) -> bool:
+        """``a == b``."""
+        return a == b
+
+    def same_offset(self, a, b) -> bool:
         """``a == b``."""
         return a == b
 
@@ -158,6 +166,11 @@ class FloatPolicy:
     def same_slope(self, a, b) -> bool:
         """True when two slopes differ by a few ulps only (the same emission, not a new break)."""
         return abs(a - b) <= SLOPE_ROUNDING * (abs(a) + self.scales["slope"])
+
+    def same_offset(self, a, b) -> bool:
+        """True when two offsets from the repose slope (deficits or excesses) differ by a few ulps of
+        themselves only: the same emission. Late in a run they are tiny, and so is their rounding."""
+        return abs(a - b) <= SLOPE_ROUNDING * max(abs(a), abs(b)) + OFFSET_ROUNDING * self.scales["slope"]
 
     def positive(self, value, what: str, scale=0.0) -> bool:
         """True when value is above rounding (of a quantity of size ``scale``)."""
