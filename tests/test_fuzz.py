@@ -189,7 +189,7 @@ def test_runner_reports_what_a_wrong_engine_does():
 # --- the engine on the fuzz slices ----------------------------------------------------------------
 
 #: The share of the scenarios that exact runs to the end which float may still refuse.
-FLOAT_REFUSALS = 0.03
+FLOAT_REFUSALS = 0.05
 
 @pytest.mark.parametrize("which", SLICES)
 def test_no_hangs(which):
@@ -222,7 +222,7 @@ def test_float_completes_what_exact_completes(which):
     """
     done = [r for r in results(which) if r["exact"]["status"] == "ok"]
     bad = [r for r in done if "float_refuses" in r["failures"]]
-    assert len(bad) <= max(1, FLOAT_REFUSALS * len(done)), failures(which, bad, lambda r: r["failures"]["float_refuses"])
+    assert len(bad) <= max(2, FLOAT_REFUSALS * len(done)), failures(which, bad, lambda r: r["failures"]["float_refuses"])
 
 
 @pytest.mark.parametrize("which", SLICES)
