@@ -97,6 +97,15 @@ class Simulation:
             raise RAMP_FROM_ZERO.at(zero, zero)
         self._reschedule([state.schedule])
 
+    @classmethod
+    def blank(cls, model, *, inflow, initial, ground, far, time, count, mass0, check=False, fast=True):
+        """A simulation at ``time`` with this scenario and ground but no zone yet (for checkpoints:
+        ``io.from_json`` fills it with ``restore_zones``)."""
+        sim = cls.__new__(cls)
+        sim._setup(model, inflow=inflow, initial=initial, ground=ground, far=far, time=time, count=count,
+                   mass0=mass0, check=check, fast=fast)
+        return sim
+
     def _setup(self, model, *, inflow, initial, ground, far, time, count, mass0, check, fast, history=False):
         """Set every field of a simulation with no zone yet (a new run, or one read from a checkpoint)."""
         self.model = model

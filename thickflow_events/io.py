@@ -17,6 +17,7 @@ import math
 from fractions import Fraction
 
 from . import laws
+from .checks import check_state
 from .boundaries import ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
 from .errors import UnsupportedRegimeError
 from .events import EventKind, Regime
@@ -296,7 +297,6 @@ def from_json(cls, text: str):
     if mode == "exact":
         rd.rational = model.rational
     options = _get(data, "options", "options", dict)
-    sim = cls.__new__(cls)
     inflow = _function(rd, _get(data, "inflow", "inflow", dict), "inflow")
     initial = _function(rd, _get(data, "initial", "initial", dict), "initial")
     st = _get(data, "static", "static", dict)
@@ -312,10 +312,10 @@ def from_json(cls, text: str):
     count = _get(data, "count", "count", int)
     if count < 0:
         raise ValueError(f"checkpoint field count must be >= 0 (got {count})")
-    sim._setup(model, inflow=inflow, initial=initial, ground=static, far=far,
-               time=rd.num(_get(data, "time", "time"), "time"), count=count,
-               mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
-               check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
+    sim = cls.blank(model, inflow=inflow, initial=initial, ground=static, far=far,
+                    time=rd.num(_get(data, "time", "time"), "time"), count=count,
+                    mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
+                    check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
     state = sim.state
     done = rd.num(_get(_get(data, "inflow", "inflow", dict), "done", "inflow.done"), "inflow.done")
     if not done <= sim.time:
@@ -355,7 +355,7 @@ def from_json(cls, text: str):
     try:
         state.zones[:] = zones
         _derive(sim, zones, fields)
-        sim._check()
+        check_state(sim)
         owners = [_owner(state, ref, f"{f}.owner") for _, _, ref, f, _ in entries]
         sim.restore_zones(zones, [(when, kind, owner) for (when, kind, _, _, _), owner in zip(entries, owners)])
         for (_, kind, _, f, x), owner in zip(entries, owners):
