@@ -330,7 +330,8 @@ class Front(Boundary):
         best = None
         far = state.far
         if far is not None and self.speed < 0:
-            best = (meeting_time(x, self.speed, far.at, m.zero, t), far.arrival_kind)
+            when = meeting_time(x, self.speed, far.at, m.zero, t, pol.slack("t", t))
+            best = None if when is None else (when, far.arrival_kind)
         g_val, g_slope, nxt = state.static_ahead(below, x)
         doubt = 0
         if self.regime is Regime.A:
@@ -355,7 +356,9 @@ class Front(Boundary):
             if self.ahead is not None and not pol.same(g_slope, self.ahead, "slope"):
                 best = (t, K.FRONT_AT_STATIC_BREAK)          # it sits on a break it has not yet read
             elif nxt is not None and self.speed < 0:
-                best = _earlier(best, (meeting_time(x, self.speed, nxt, m.zero, t), K.FRONT_AT_STATIC_BREAK), pol)
+                when = meeting_time(x, self.speed, nxt, m.zero, t, pol.slack("t", t))
+                if when is not None:
+                    best = _earlier(best, (when, K.FRONT_AT_STATIC_BREAK), pol)
         self.doubt = doubt if best is not None and best[1] is K.FRONT_A_TO_B else 0
         return best
 
