@@ -311,14 +311,13 @@ class Front(Boundary):
     def _snap_to_break(self, state, t):
         """Float mode: put a front that is within rounding of a static break exactly on it."""
         x = self.x(t)
-        cands = state.ground.breaks_around(x)
+        marks = state.ground.breaks_around(x)
         below = state.below(self.zone)
         if below is not None and below.upper.trail is not None:
-            cands.append(below.upper.trail[0])
-        for xb in cands:
-            if state.policy.same(xb, x, "x"):
-                self.x0, self.t0 = xb, t
-                return
+            marks.append(below.upper.trail[0])
+        snapped = state.snap(x, marks)
+        if snapped != x:
+            self.x0, self.t0 = snapped, t
 
     def certificate(self, state, t):
         """The front's next event: an arrival, the end of its jump, a static break, the far boundary."""
@@ -631,7 +630,7 @@ class ClosedWallBoundary(_FarBoundary):
         m = state.model
         z = self.zone
         R, R_x, E = z.R_at(m, self.at, t, 0), z.down.slope(0), z.down.offset(0)
-        if not laws.closed_wall_holds_excess(m, E):
+        if not laws.closed_wall_holds(m, E):
             _, h, _, _, r = z.edge_state(m, 0, t)
             if state.policy.positive(r, "r", h):
                 raise UnsupportedRegimeError(

@@ -4,7 +4,7 @@ They are those of MODEL.md section 5 and the engine's own bookkeeping: zones ord
 domain, each edge's law on the zone's side, r >= 0, h never below the initial pile, no static
 slope above theta_f, h continuous but for the steps a closed wall reflects, the exact mass
 balance, and no live event in the past. In float mode each comparison allows the number policy's
-rounding, scaled by ``ALLOWANCE`` for the rounding that accumulates over a run.
+rounding, scaled by ``policy.CHECK_ALLOWANCE`` for the rounding that accumulates over a run.
 
 >>> from fractions import Fraction
 >>> import thickflow_events as tfe
@@ -23,10 +23,9 @@ from __future__ import annotations
 
 from . import laws
 
-__all__ = ["check_state", "ALLOWANCE"]
+from .policy import CHECK_ALLOWANCE as ALLOWANCE
 
-#: How many rounding allowances of the number policy an invariant may be off in float mode.
-ALLOWANCE = 100
+__all__ = ["check_state"]
 
 
 def check_state(sim) -> None:

@@ -269,7 +269,6 @@ class Simulation:
             if not self._in_fast:
                 self._in_fast = True
                 self._queue = EventQueue()                 # the fast path keeps no queue
-                fast.enter(self._state)
             if limit is not None and fast.next_event(self._state)[0] > limit:
                 return None
             out = fast.step(self._state)

@@ -113,6 +113,3 @@ class FastPath:
         up.segments.appendleft((sigma, b + (slope - sigma) * q, D))     # h continuous at the front
         up.breaks.appendleft(q)
         return t, x, kind, sigma
-
-    def enter(self, state):
-        """Start the fast path (the state already holds everything it needs)."""

@@ -36,7 +36,6 @@ __all__ = [
     "wall_invariant",
     "front_regime_A_speed",
     "front_regime_A_rate",
-    "front_regime_B_advances",
     "front_regime_B_speed",
     "front_emitted_slope",
     "front_retreat_speed",
@@ -46,9 +45,7 @@ __all__ = [
     "tail_regime_B_speed",
     "rolling_rate_on_downhill",
     "rolling_rate_on_uphill",
-    "open_edge_emitted_slope",
     "closed_wall_height",
-    "closed_wall_emitted_slope",
     "edge_flux",
     "front_emitted_deficit",
     "wall_emitted_excess",
@@ -58,7 +55,6 @@ __all__ = [
     "relative_slope",
     "static_slope",
     "slope_deficit",
-    "slope_excess",
     "slope_from_deficit",
     "slope_from_excess",
     "front_regime",
@@ -66,12 +62,11 @@ __all__ = [
     "rolling_slope",
     "open_edge_emitted_deficit",
     "closed_wall_emitted_deficit",
-    "closed_wall_holds_excess",
+    "closed_wall_holds",
     "front_speed",
     "tail_regime",
     "tail_speed",
     "rolling_jump_across_step",
-    "closed_wall_holds",
     "open_edge_is_steady",
     "cell_period",
     "inflow_mass",
@@ -151,9 +146,9 @@ def wall_emitted_slope(model, h_x, dr0_dt):
 
     ``R_x = k theta_f + (k v_u / v)(theta_f - h_x) + r0'(t) / v``, where h_x is the uphill slope
     arriving at the wall. It follows from r(0, t) = r0(t) and the downhill law R_t - v R_x = -c.
+    This is ``wall_emitted_excess`` (the form the engine uses) written in slopes.
     """
-    R_x = model.k_theta + model.wall_gain * (model.theta_f - h_x)
-    return R_x + dr0_dt / model.v if dr0_dt else R_x
+    return slope_from_excess(model, wall_emitted_excess(model, slope_deficit(model, h_x), dr0_dt))
 
 
 def wall_invariant(model, r0, h_wall, t):
@@ -173,15 +168,6 @@ def front_regime_A_rate(model, g_slope):
     return -model.c + model.v * model.k * g_slope
 
 
-def front_regime_B_advances(model, R_x) -> bool:
-    """A regime-B front advances when the arriving downhill slope ``R_x > k theta_f`` (MODEL.md 3.2).
-
-    In float mode a slope within rounding of ``k theta_f`` counts as equal (the front retreats).
-    """
-    edge = model.k_theta
-    return R_x > edge + model.policy.threshold(edge)
-
-
 def front_regime_B_speed(model, R_x, g_slope):
     """Speed of an advancing regime-B front: ``s = v (k theta_f - R_x) / (R_x - k g')`` (MODEL.md 3.2).
 
@@ -195,27 +181,19 @@ def front_regime_B_speed(model, R_x, g_slope):
     Fraction(-3, 23)
 
     The law holds for ``R_x > k theta_f``, where it gives a speed in (-v, 0), or exactly -v over a
-    critical slope ``g' = theta_f``; anything else raises ``UnsupportedRegimeError``.
+    critical slope ``g' = theta_f``; anything else raises ``UnsupportedRegimeError``. This is
+    ``front_regime_B_speed_from_excess`` (the form the engine uses) written in slopes.
     """
-    v, k_theta = model.v, model.k_theta
-    law = "advancing front, regime B (MODEL.md 3.2)"
-    if not R_x > k_theta:
-        raise UnsupportedRegimeError(
-            law=law, detail=f"arriving downhill slope R_x = {R_x} <= k theta_f = {k_theta}")
-    s = v * (k_theta - R_x) / (R_x - model.k * g_slope if g_slope else R_x)
-    if -v - _slack(model, v) <= s < -v:
-        s = -v                                    # rounding, over a critical slope
-    if not -v <= s < 0:
-        raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} outside [-v, 0)")
-    return s
+    return front_regime_B_speed_from_excess(model, R_x - model.k_theta, g_slope)
 
 
 def front_emitted_slope(model, s, g_slope):
     """Uphill slope an advancing front emits: ``h_x = (v_u theta_f - s g') / (v_u - s)`` (MODEL.md 3.2).
 
-    It follows from h being continuous at the front, for both advancing regimes.
+    It follows from h being continuous at the front, for both advancing regimes. This is
+    ``front_emitted_deficit`` (the form the engine uses) written in slopes.
     """
-    return (model.vu_theta - s * g_slope if g_slope else model.vu_theta) / (model.v_u - s)
+    return slope_from_deficit(model, front_emitted_deficit(model, s, g_slope))
 
 
 def front_retreat_speed(model, deficit, r_x):
@@ -328,11 +306,6 @@ def slope_deficit(model, h_x):
     return model.theta_f - h_x
 
 
-def slope_excess(model, R_x):
-    """``R_x - k theta_f``: how far a downhill slope lies above the advance/retreat threshold."""
-    return R_x - model.k_theta
-
-
 def slope_from_deficit(model, deficit):
     """The uphill slope ``h_x = theta_f - deficit``."""
     return model.theta_f - deficit
@@ -363,11 +336,6 @@ def front_regime_B_speed_from_excess(model, excess, g_slope):
 
 # --- Section 3.5: the far boundary at x = -L ----------------------------------------------------
 
-def open_edge_emitted_slope(model):
-    """An open edge keeps its static height fixed, so it emits the uphill slope theta_f (MODEL.md 3.5)."""
-    return model.theta_f
-
-
 def edge_flux(model, r):
     """The flux of grains over an open edge: ``v r`` (MODEL.md 3.5)."""
     return model.v * r
@@ -376,19 +344,6 @@ def edge_flux(model, r):
 def closed_wall_height(model, R):
     """At a closed wall r = 0, so ``h = R / k`` there (MODEL.md 3.5)."""
     return R / model.k
-
-
-def closed_wall_emitted_slope(model, R_x):
-    """Uphill slope a closed wall emits: ``h_x = theta_f - v (R_x - k theta_f) / (k v_u)`` (MODEL.md 3.5).
-
-    It keeps r = 0 at the wall, and holds while ``R_x >= k theta_f``; below that the zone detaches
-    from the wall as a retreating front.
-    """
-    if R_x < model.k_theta - model.policy.threshold(model.k_theta):
-        raise UnsupportedRegimeError(law="closed wall (MODEL.md 3.5)",
-                                     detail=f"R_x = {R_x} < k theta_f = {model.k_theta}: the deposit would be "
-                                            f"steeper than theta_f")
-    return model.theta_f - model.v * (R_x - model.k_theta) / (model.k * model.v_u)
 
 
 # --- Regime transitions (MODEL.md 3.2, 3.3) -------------------------------------------------------
@@ -459,14 +414,6 @@ def rolling_jump_across_step(model, h_jump):
     return -model.k * h_jump
 
 
-def closed_wall_holds(model, R_x) -> bool:
-    """The closed-wall law holds while the arriving ``R_x >= k theta_f`` (within rounding) (MODEL.md 3.5).
-
-    Below that, the zone detaches from the wall as a retreating front.
-    """
-    return R_x >= model.k_theta - model.policy.threshold(model.k_theta)
-
-
 def open_edge_is_steady(model, deficit, excess, inflow_slope) -> bool:
     """The open-edge pile is in its steady state when the whole zone carries the uphill slope
     theta_f (no deficit) and the downhill slope the wall emits for it under a constant inflow
@@ -485,7 +432,7 @@ def closed_wall_emitted_deficit(model, excess):
     return model.v * excess / (model.k * model.v_u)
 
 
-def closed_wall_holds_excess(model, excess) -> bool:
+def closed_wall_holds(model, excess) -> bool:
     """The closed-wall law holds while ``R_x - k theta_f >= 0`` (within rounding) (MODEL.md 3.5)."""
     return excess >= -model.policy.threshold(model.k_theta)
 

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING", "CHECK_ALLOWANCE"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -43,6 +43,10 @@ THRESHOLD_ROUNDING = 1e-12
 #: The rounding of an offset from the repose slope that was computed from a slope: a few ulps of
 #: theta_f. Two emissions closer than this (and than SLOPE_ROUNDING of themselves) are one.
 OFFSET_ROUNDING = 1e-15
+
+#: How many rounding allowances an invariant (``checks.py``) may be off in float mode: rounding
+#: accumulates over a run.
+CHECK_ALLOWANCE = 100
 
 #: The relative rounding of r = u - c t - k h against the size of its terms: a few hundred ulps.
 R_ROUNDING = 1e-13

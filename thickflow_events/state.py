@@ -162,14 +162,16 @@ class RunState:
         elif x > tx:
             self.ground.assign(tx, x, th, h)
 
-    def snap(self, x):
-        """Float mode: a place within rounding of the wall, the far boundary or a static break is put
-        exactly on it, so that no sliver of zero width is ever laid. Exact mode: x itself."""
+    def snap(self, x, marks=None):
+        """Float mode: a place within rounding of one of ``marks`` is put exactly on it, so that no
+        sliver of zero width is ever laid; by default the marks are the wall, the far boundary and
+        the static breaks around x. Exact mode: x itself."""
         pol = self.policy
         if pol.exact:
             return x
-        zero = self.model.zero
-        marks = [zero] + self.ground.breaks_around(x) + ([self.far.at] if self.far is not None else [])
+        if marks is None:
+            marks = [self.model.zero] + self.ground.breaks_around(x) + (
+                [self.far.at] if self.far is not None else [])
         for mark in marks:
             if pol.same(mark, x, "x"):
                 return mark
