@@ -113,23 +113,46 @@ class Zone:
 
         Between crossings r at a break changes linearly: at a downhill break at
         ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (MODEL.md 2).
-        A zero reached only when the break meets an edge of the zone does not count.
-        Returns ``(time, x, doubt)`` or None (doubt: the rounding of that time); x is ``("step", x)`` when a crossing of a step of h drops r
-        below 0 at once. Runtime complexity: O(n_u n_d).
+        A zero reached only when the break meets an edge of the zone does not count. When two
+        breaks reach 0 at the same time, the downhill one, then the lower one, is taken.
+        Returns ``(time, x, doubt)`` or None (doubt: the rounding of that time); x is ``("step", x)``
+        when a crossing of a step of h drops r below 0 at once.
+
+        Each break is first given a lower bound of its zero time: r now, less every drop of r at a
+        crossing still ahead of it, falling at the fastest rate ahead of it. Breaks are followed in
+        the order of their bounds, and a break whose bound lies after the best zero found so far,
+        or after it leaves the zone, is not followed at all. Runtime complexity: O((n_u + n_d)
+        log(n_u + n_d)) for the bounds, plus O(n_u + n_d) for each break that is followed.
         """
         m = state.model
         pol = state.policy
         up, down = self.up, self.down
         lo, hi = self.lower, self.upper
         xl, xh = self.interval(t)
+        zero = m.zero
         uq = list(up.breaks)
         dq = list(down.breaks)
+        nu, nd = len(uq), len(dq)
         ux = [up.x_of(q, t) for q in uq]
         dx = [down.x_of(q, t) for q in dq]
         gap = up.speed - down.speed                           # closing speed v_u + v
-        h_jump = [up.jump(i) for i in range(len(uq))]
-        R_jump = [down.jump(j) for j in range(len(dq))]
-        best = None
+        # along a downhill break in uphill segment i: the rates ahead are those of segments i..0,
+        # the drops of r those at the uphill breaks i-1..0
+        rate_d = [laws.rolling_rate_on_downhill(m, up.offset(n)) for n in range(nu + 1)]
+        jump_d = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
+        fall_d, drop_d = [rate_d[0]], [zero]
+        for n in range(1, nu + 1):
+            fall_d.append(min(fall_d[-1], rate_d[n]))
+            drop_d.append(drop_d[-1] + min(jump_d[n - 1], zero))
+        # along an uphill break in downhill segment j: the rates of segments j..nd, the drops at j..nd-1
+        rate_u = [laws.rolling_rate_on_uphill(m, down.offset(n)) for n in range(nd + 1)]
+        jump_u = [down.jump(n) for n in range(nd)]
+        fall_u, drop_u = [rate_u[nd]], [zero]
+        for n in range(nd - 1, -1, -1):
+            fall_u.append(min(fall_u[-1], rate_u[n]))
+            drop_u.append(drop_u[-1] + min(jump_u[n], zero))
+        fall_u.reverse()
+        drop_u.reverse()
 
         def leave(x, speed):
             """When a characteristic at x with this speed meets an edge that comes toward it."""
@@ -141,34 +164,59 @@ class Zone:
                 out = when if out is None or when < out else out
             return out
 
-        for j, (q, x) in enumerate(zip(dq, dx)):
+        candidates = []                                       # (bound, order, ...) of each break
+        for j, x in enumerate(dx):
             i = up.index_left(up.q_of(x, t))
             h = self.h_at(m, x, t, i)
             r = laws.rolling_thickness(m, min(self.R_at(m, x, t, j), self.R_at(m, x, t, j + 1)), h)
-            pieces = ((laws.rolling_rate_on_downhill(m, up.offset(n)),
-                       t + (x - ux[n - 1]) / gap if n > 0 else None,
-                       laws.rolling_jump_across_step(m, -h_jump[n - 1]) if n > 0 else None)
-                      for n in range(i, -1, -1))
-            found = self._zero_along(pol, t, r, pieces, leave(x, down.speed), best and best[0],
-                                     laws.rolling_magnitude(m, h, t))
-            if found is not None:
-                best = (found[0], q, down, found[1], found[2])
-        for i, (q, x) in enumerate(zip(uq, ux)):
+            self._candidate(candidates, pol, t, r + drop_d[i], fall_d[i], leave(x, down.speed), j,
+                            (down, dq[j], r, laws.rolling_magnitude(m, h, t), i))
+        for i, x in enumerate(ux):
             j = down.index_right(down.q_of(x, t))
             h = self.h_at(m, x, t, i)
             r = laws.rolling_thickness(m, self.R_at(m, x, t, j), h)
-            pieces = ((laws.rolling_rate_on_uphill(m, down.offset(n)),
-                       t + (dx[n] - x) / gap if n < len(dx) else None,
-                       R_jump[n] if n < len(dx) else None) for n in range(j, len(dx) + 1))
-            found = self._zero_along(pol, t, r, pieces, leave(x, up.speed), best and best[0],
-                                     laws.rolling_magnitude(m, h, t))
-            if found is not None:
-                best = (found[0], q, up, found[1], found[2])
+            self._candidate(candidates, pol, t, r + drop_u[j], fall_u[j], leave(x, up.speed), nd + i,
+                            (up, uq[i], r, laws.rolling_magnitude(m, h, t), j))
+        candidates.sort(key=lambda c: c[0])
+        best = None
+        for low, order, end, (fam, q, r, magnitude, n0) in candidates:
+            if best is not None and low > best[0]:
+                break
+            if fam is down:
+                pieces = ((rate_d[n], t + (dx[order] - ux[n - 1]) / gap if n > 0 else None,
+                           jump_d[n - 1] if n > 0 else None) for n in range(n0, -1, -1))
+            else:
+                x = ux[order - nd]
+                pieces = ((rate_u[n], t + (dx[n] - x) / gap if n < nd else None,
+                           jump_u[n] if n < nd else None) for n in range(n0, nd + 1))
+            found = self._zero_along(pol, t, r, pieces, end, best and best[0], magnitude)
+            if found is not None and (best is None or found[0] < best[0]
+                                      or (found[0] == best[0] and order < best[1])):
+                best = (found[0], order, q, fam, found[1], found[2])
         if best is None:
             return None
-        hit, q, fam, how, doubt = best
+        hit, _, q, fam, how, doubt = best
         x = fam.x_of(q, hit)
         return hit, (x if how is None else ("step", x)), doubt
+
+    @staticmethod
+    def _candidate(candidates, pol, t, floor, fall, end, order, follow) -> None:
+        """Add a break to follow, with the earliest time its r could reach 0, unless it cannot.
+
+        ``floor`` is r now less every drop ahead, ``fall`` the lowest rate of r ahead, ``end`` when
+        the break leaves the zone (None: never). In float mode the bound is lowered by the
+        rounding of a decay time, so that a zero within rounding of it is still followed.
+        """
+        if floor > 0:
+            if not fall < 0:
+                return                                        # r never falls to 0 on this break
+            low = t + floor / -fall
+            low -= pol.slack("t", low) + pol.doubt(follow[3], fall, low)
+            if end is not None and low >= end:
+                return                                        # it leaves the zone first
+        else:
+            low = t
+        candidates.append((low, order, end, follow))
 
     @staticmethod
     def _zero_along(pol, t, r, pieces, end, bound, magnitude):
@@ -177,7 +225,8 @@ class Zone:
         ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
         crossing (None: none before the break leaves) and the jump of r there. ``end`` is when the
         break meets an edge of its zone (a zero then does not count); ``bound`` is the earliest zero
-        already found elsewhere. ``how`` is None, or "step" when a crossing drops r below 0 at once.
+        already found elsewhere (a zero after it does not count). ``how`` is None, or "step" when a
+        crossing drops r below 0 at once.
         In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
         size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment.
         """
@@ -189,13 +238,13 @@ class Zone:
             doubt = pol.doubt(magnitude, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
                     end is None or hit < end - pol.slack("t", end) - doubt):
-                return None if bound is not None and hit >= bound else (hit, None, doubt)
-            if not crossing or (bound is not None and stop >= bound):
+                return None if bound is not None and hit > bound else (hit, None, doubt)
+            if not crossing or (bound is not None and stop > bound):
                 return None
             r += rate * (stop - tc) + jump
             tc = stop
             if pol.negative(r, "r", r):
-                return None if bound is not None and tc >= bound else (tc, "step", 0)
+                return None if bound is not None and tc > bound else (tc, "step", 0)
         return None
 
     def _step_at(self, pol, q) -> bool:
