@@ -95,6 +95,52 @@ def test_float_freezing_and_stopping_at_one_instant_take_the_rank_order():
     assert approx.h(0.0) == pytest.approx(275 / 12, rel=1e-12)
 
 
+# A detachment and a downhill arrival at one instant. The inflow of the paper's problem steps up by
+# a ramp from t1 to 12, then drops to 1/10: r reaches 0 on the drop's downhill break at 206/15 (at
+# x = -13/25), whatever t1 is, since nothing from the ramp reaches that break in time. The ramp's
+# first break leaves the wall at t1 and reaches the front of the paper's problem at 206/15 exactly
+# when t1 = 206/15 + x_front(206/15) / v = 988/345.
+TIE_T, TIE_T1 = F(206, 15), F(988, 345)
+
+
+def _tie_run(t1, until):
+    sim = tfe.Simulation(M, inflow=[(0, 1), (t1, 1), (12, F(11, 10)), (12, F(1, 10))])
+    return sim, sim.run_until(until)
+
+
+def test_a_detachment_and_a_downhill_arrival_at_one_instant_give_the_limit_of_either_order():
+    """At the tie, the state afterwards is the limit of the runs where either event comes first."""
+    import fuzzgen
+    after = TIE_T + 3
+    sim, events = _tie_run(TIE_T1, after)
+    at_tie = [(e.kind, e.x) for e in events if e.time == TIE_T]
+    assert at_tie == [(tfe.EventKind.DETACHMENT, F(-13, 25)), (tfe.EventKind.DOWNHILL_AT_FRONT, F(-75, 23))]
+    r0, h0 = sim.profiles()
+    for side in (1, -1):                       # +: the detachment comes first; -: the arrival does
+        gaps = []
+        for eps in (F(1, 10**3), F(1, 10**4), F(1, 10**5)):
+            other, events = _tie_run(TIE_T1 + side * eps, after)
+            kinds = [e.kind for e in events if abs(e.time - TIE_T) < 10 * eps]
+            first = tfe.EventKind.DETACHMENT if side > 0 else tfe.EventKind.DOWNHILL_AT_FRONT
+            assert kinds[0] is first and len(set(kinds)) == 2
+            r, h = other.profiles()
+            gaps.append(fuzzgen.l1_distance(r, r0, -10) + fuzzgen.l1_distance(h, h0, -10))
+        assert all(9 < a / b < 11 for a, b in zip(gaps, gaps[1:])), gaps      # O(eps): continuous at the tie
+
+
+def test_the_order_of_a_detachment_and_a_downhill_arrival_at_one_instant_changes_nothing(monkeypatch):
+    """Taken the other way round, the two events leave exactly the same profiles: the two owners are independent."""
+    from thickflow_events import events as ev
+    sim, _ = _tie_run(TIE_T1, TIE_T + 3)
+    rank = dict(ev._RANK)
+    rank[tfe.EventKind.DETACHMENT], rank[tfe.EventKind.DOWNHILL_AT_FRONT] = (
+        rank[tfe.EventKind.DOWNHILL_AT_FRONT], rank[tfe.EventKind.DETACHMENT])
+    monkeypatch.setattr(ev, "_RANK", rank)
+    other, events = _tie_run(TIE_T1, TIE_T + 3)
+    assert [e.kind for e in events if e.time == TIE_T] == [tfe.EventKind.DOWNHILL_AT_FRONT, tfe.EventKind.DETACHMENT]
+    assert other.profiles() == sim.profiles()
+
+
 def test_float_check_has_no_false_alarm_on_a_sliver():
     """A downhill break a rounding error from the closed wall leaves no 1-ulp segment for check to trip on."""
     sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, far=tfe.ClosedWall(at=-5.2), check=True)
