@@ -226,6 +226,12 @@ SCENARIOS = {
     "ramp_to_zero": Scenario(
         kw=dict(inflow=[(0, 1), (30, 0)]), times=(15, 20, 25, 45), L=10, threshold=1e-3,
         tol=(0.16, 0.17, 0.12), kinds=frozenset({"pouring_stopped", "zone_frozen"})),
+    # 3.3 a layer that thins to nothing everywhere at once: before t_1 the zone of the paper's
+    # problem carries a uniform r, and r0 = 1 - 3 t / 26 keeps it uniform, so at t_1 = 26/3 r is
+    # 0 along the whole zone (r_x = 0 below the tail born at the wall): the pile freezes at once.
+    "uniform_ramp_to_zero": Scenario(
+        kw=dict(inflow=[(0, 1), (F(26, 3), 0)]), times=(4, 8, 10, 15), L=10, threshold=1e-3,
+        tol=(0.09, 0.1, 0.14), kinds=frozenset({"pouring_stopped", "zone_frozen"})),
     # 3.3 freeze then restart: the zone freezes, nothing rolls, then pouring restarts and a new
     # regime-A front rides the frozen pile.
     "stop_and_restart": Scenario(
@@ -352,6 +358,16 @@ def test_ramp_to_zero_freezes_the_pile():
     assert frozen_snapshots(run, per) == 1
 
 
+def test_a_layer_empty_all_along_freezes_at_once():
+    """3.3: where r = 0 along a whole segment below a tail (r_x = 0), nothing rolls: that stretch is static at once, here the whole zone; the grid agrees."""
+    run, per = check_scenario("uniform_ramp_to_zero")
+    frozen = [(e.time, e.x) for e in run.sim.history if e.kind.value == "zone_frozen"]
+    assert frozen == [(F(26, 3), F(-13, 5))]                  # the tail born at the wall, at the front at once
+    after = run.snaps[2]
+    assert after.h(F(-13, 5)) == 0 and after.h(0) == 1 and after.h.slopes() == (F(5, 13),)
+    assert frozen_snapshots(run, per) == 2
+
+
 def test_frozen_pile_then_restart_on_it():
     """3.3: after the zone freezes nothing rolls (r == 0); a restart is born at the wall in regime A and rides the frozen pile; the grid agrees."""
     run, per = check_scenario("stop_and_restart")
@@ -393,6 +409,8 @@ WRONG_LAWS = [
     ("ramp_peak_tail_B", "tail_regime_B_speed", lambda: _scaled("tail_regime_B_speed", F(13, 10)), "B tail at 1.3 s"),
     ("jump_down_detachment", "rolling_rate_on_downhill",
      lambda: _scaled("rolling_rate_on_downhill", F(3, 2)), "detachment predicted with 1.5 x the depletion rate"),
+    ("uniform_ramp_to_zero", "empty_stretch_heights", lambda: (lambda model, h_low, h_high: (h_low, h_low)),
+     "an empty stretch levelled to its lower end instead of keeping its heights"),
     ("jump_down_detachment", "frozen_slope", lambda: (lambda model, h_x, s: h_x),
      "a tail leaves the zone's slope h_x instead of h_x + h_t / s"),
 ]

@@ -105,6 +105,16 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     return slope, ([z.upper] if len(up.breaks) <= 1 else [])
 
 
+def _empty_at(state, D, E) -> bool:
+    """True when nothing rolls on the end segment of a zone whose edge has r = 0 (a regime-B tail
+    or front): r_x, with these offsets, is 0 (in float mode, within rounding), so r = 0 all along
+    that segment (MODEL.md 3.3)."""
+    m = state.model
+    r_x = laws.rolling_slope(m, D, E)
+    size = laws.rolling_slope_magnitude(m, D, E)
+    return not (state.policy.negative(r_x, "slope", size) or state.policy.negative(-r_x, "slope", size))
+
+
 def _carries_step(state, up, end):
     """True when the uphill break at this end of the family is a step in h (a jump of w)."""
     if not up.breaks:
@@ -158,7 +168,7 @@ class Boundary:
 
     def anchor(self, x, t, speed) -> None:
         """Re-anchor at (x, t) with a new speed, recording a vertex of the path."""
-        if self.path is not None and self.path[-1][0] != t:
+        if self.path is not None and self.path[-1] != (t, x):
             self.path.append((t, x))
         self.x0, self.t0, self.speed = x, t, speed
 
@@ -283,10 +293,24 @@ class Front(Boundary):
             state.clip_trail(below.upper, min(self.x0, x))
         state.commit_trail(self, x, h, t)
         self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
+        touched = [self, z]
+        while self.regime is not Regime.A and _empty_at(state, D, E):
+            x = self._collapse(state, t, x, h)
+            touched.append(z.upper)
+            x, h, D, E, r_front = z.edge_state(m, 0, t)
+            self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
+            if state.policy.same(x, z.upper.x(t), "x"):
+                if state.is_wall(z.upper):
+                    raise UnsupportedRegimeError(
+                        law="front (MODEL.md 3.2, 3.3)",
+                        detail="r = 0 all along the zone while the inflow wall still pours; the laws "
+                               "cover a zone that empties from a tail")
+                self.anchor(x, t, z.upper.speed)        # nothing rolls: the zone freezes now
+                self.trail = (x, h, z.up.slope(0))
+                return None, touched
         g_val, g_slope, _ = state.static_ahead(below, x)
         s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
-        touched = [self, z]
         emitted = None
         if self.regime is Regime.RETREAT:
             self.ahead = None
@@ -301,6 +325,29 @@ class Front(Boundary):
         self.trail = None
         emitted, more = _emit_uphill(state, z, t, x, g_val, laws.front_emitted_deficit(m, s, g_slope), True)
         return emitted, touched + more
+
+    def _collapse(self, state, t, x, h):
+        """The segment above is empty: it is static ground now, and the front stands at its upper
+        end, the lowest break above (absorbed there) or the zone's upper edge. Returns that place."""
+        z = self.zone
+        up, down = z.up, z.down
+        marks = [z.upper.x(t)]
+        if up.breaks:
+            marks.append(up.x_of(up.lowest, t))
+        if down.breaks:
+            marks.append(down.x_of(down.lowest, t))
+        x_b = state.snap(min(marks), marks)
+        h_x, h_b = laws.empty_stretch_heights(state.model, h, z.h_at(state.model, x_b, t, 0))
+        self.trail = (x, h_x, up.slope(0))
+        state.commit_trail(self, x_b, h_b, t)
+        self.trail = None
+        pol = state.policy
+        if up.breaks and pol.same(up.x_of(up.lowest, t), x_b, "x"):
+            up.absorb_lower(t, x_b)
+        if down.breaks and pol.same(down.x_of(down.lowest, t), x_b, "x"):
+            down.absorb_lower(t, x_b)
+        self.anchor(x_b, t, self.speed)
+        return x_b
 
     def law_speed(self, state, t):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``."""
@@ -416,17 +463,55 @@ class Tail(Boundary):
         """
         m = state.model
         z = self.zone
+        touched = [self, z]
         x, h, D, E, r_minus = z.edge_state(m, -1, t)
         state.commit_trail(self, x, h, t)
         self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
-        s = laws.tail_speed(m, self.regime, D, E)
-        self.anchor(x, t, s)
-        self.trail = (x, h, laws.frozen_slope(m, z.up.slope(-1), s))
-        touched = [self, z]
+        while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, D, E):
+            x = self._collapse(state, t, x, h)
+            touched.append(z.lower)
+            x, h, D, E, r_minus = z.edge_state(m, -1, t)
+            self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
+        if self._on_lower_edge(state, x, t):
+            s = z.lower.speed                      # nothing rolls: the zone freezes now
+            self.anchor(x, t, s)
+            self.trail = (x, h, z.up.slope(-1))
+        else:
+            s = laws.tail_speed(m, self.regime, D, E)
+            self.anchor(x, t, s)
+            self.trail = (x, h, laws.frozen_slope(m, z.up.slope(-1), s))
         above = state.above(z)
         if above is not None:
             touched.append(above.lower)
         return touched
+
+    def _on_lower_edge(self, state, x, t) -> bool:
+        """True when the tail at x stands on its zone's lower edge (the zone has no width left)."""
+        return state.policy.same(x, self.zone.lower.x(t), "x")
+
+    def _collapse(self, state, t, x, h):
+        """The segment below is empty: it is static ground now, and the tail stands at its lower
+        end, the highest break below (absorbed there) or the zone's lower edge. Returns that place."""
+        z = self.zone
+        up, down = z.up, z.down
+        low = z.lower.x(t)
+        marks = [low]
+        if up.breaks:
+            marks.append(up.x_of(up.highest, t))
+        if down.breaks:
+            marks.append(down.x_of(down.highest, t))
+        x_b = state.snap(max(marks), marks)
+        h_b, h_x = laws.empty_stretch_heights(state.model, z.h_at(state.model, x_b, t, -1), h)
+        self.trail = (x, h_x, up.slope(-1))
+        state.commit_trail(self, x_b, h_b, t)
+        self.trail = None
+        pol = state.policy
+        if up.breaks and pol.same(up.x_of(up.highest, t), x_b, "x"):
+            up.absorb_upper(t, x_b)
+        if down.breaks and pol.same(down.x_of(down.highest, t), x_b, "x"):
+            down.absorb_upper(t, x_b)
+        self.anchor(x_b, t, self.speed)
+        return x_b
 
     def law_speed(self, state, t):
         """The speed the laws give this tail now, from its regime and its zone's slopes."""

@@ -389,6 +389,17 @@ def rolling_slope(model, deficit, excess):
     return excess + model.k * deficit
 
 
+def empty_stretch_heights(model, h_low, h_high):
+    """The static heights at the ends of a stretch where r = 0 all along, at an edge of a zone: nothing
+    rolls there, so nothing deposits or erodes, and the stretch keeps the heights it has (MODEL.md 3.3)."""
+    return h_low, h_high
+
+
+def rolling_slope_magnitude(model, deficit, excess):
+    """The size of the terms of ``r_x = (R_x - k theta_f) + k (theta_f - h_x)``, which sets its rounding in floats."""
+    return abs(excess) + abs(model.k * deficit)
+
+
 def tail_regime(regime, r_minus, r_slack):
     """The regime of a tail once what arrived has been absorbed (MODEL.md 3.3).
 

@@ -95,6 +95,8 @@ class Zone:
         best = None
         self.split_at = None
         self.doubt = 0
+        if not state.is_wall(hi) and state.policy.same(lo.x(t), hi.x(t), "x"):
+            return (t, EventKind.ZONE_FROZEN)           # its edges stand together: nothing rolls
         if lo.speed > hi.speed:
             x_lo, x_hi = self.interval(t)
             best = (t + (x_hi - x_lo) / (lo.speed - hi.speed), EventKind.ZONE_FROZEN)
