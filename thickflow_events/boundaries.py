@@ -105,14 +105,18 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     return slope, ([z.upper] if len(up.breaks) <= 1 else [])
 
 
-def _empty_at(state, D, E) -> bool:
+def _empty_at(state, D, E, side) -> bool:
     """True when nothing rolls on the end segment of a zone whose edge has r = 0 (a regime-B tail
-    or front): r_x, with these offsets, is 0 (in float mode, within rounding), so r = 0 all along
-    that segment (MODEL.md 3.3)."""
+    or front), so that r = 0 all along that segment (MODEL.md 3.3): r_x, with these offsets, is 0.
+    Grains roll there only when r rises away from the edge (``side * r_x > 0``: side -1 below a
+    tail, +1 above a front). In exact mode the other sign is a state the laws forbid, and is left
+    to the edge's law to refuse; in float mode it can only be rounding, and counts as empty."""
     m = state.model
     r_x = laws.rolling_slope(m, D, E)
-    size = laws.rolling_slope_magnitude(m, D, E)
-    return not (state.policy.negative(r_x, "slope", size) or state.policy.negative(-r_x, "slope", size))
+    pol = state.policy
+    if pol.exact:
+        return r_x == 0
+    return not pol.positive(side * r_x, "slope", laws.rolling_slope_magnitude(m, D, E))
 
 
 def _carries_step(state, up, end):
@@ -294,7 +298,7 @@ class Front(Boundary):
         state.commit_trail(self, x, h, t)
         self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
         touched = [self, z]
-        while self.regime is not Regime.A and _empty_at(state, D, E):
+        while self.regime is not Regime.A and _empty_at(state, D, E, 1):
             x = self._collapse(state, t, x, h)
             touched.append(z.upper)
             x, h, D, E, r_front = z.edge_state(m, 0, t)
@@ -467,7 +471,7 @@ class Tail(Boundary):
         x, h, D, E, r_minus = z.edge_state(m, -1, t)
         state.commit_trail(self, x, h, t)
         self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
-        while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, D, E):
+        while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, D, E, -1):
             x = self._collapse(state, t, x, h)
             touched.append(z.lower)
             x, h, D, E, r_minus = z.edge_state(m, -1, t)

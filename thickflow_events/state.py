@@ -128,7 +128,7 @@ class RunState:
         """
         tail = below.upper if below is not None else None
         if tail is not None and tail.trail is not None and x <= tail.trail[0]:
-            return tail.trail_height(x), tail.trail[2], None
+            return tail.trail_height(x), laws.static_slope(self.model, tail.trail[2]), None
         g = self.ground
         nxt = g.break_below(x)
         if nxt is not None and self.far is not None and nxt <= self.far.at:
