@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING", "CHECK_ALLOWANCE"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING", "OFFSET_RELATIVE", "CHECK_ALLOWANCE"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -41,8 +41,13 @@ LAW_ROUNDING = 1e-8
 THRESHOLD_ROUNDING = 1e-12
 
 #: The rounding of an offset from the repose slope that was computed from a slope: a few ulps of
-#: theta_f. Two emissions closer than this (and than SLOPE_ROUNDING of themselves) are one.
+#: theta_f. Two emissions closer than this (and than OFFSET_RELATIVE of themselves) are one.
 OFFSET_ROUNDING = 1e-15
+
+#: The relative rounding of an offset that a law recomputed along another path (a front's deficit
+#: after a downhill arrival left its speed unchanged but for rounding): a few thousand ulps.
+#: Consecutive offsets of a long run differ by about 1/m of themselves, far more than this.
+OFFSET_RELATIVE = 1e-12
 
 #: How many rounding allowances an invariant (``checks.py``) may be off in float mode: rounding
 #: accumulates over a run.
@@ -174,7 +179,7 @@ class FloatPolicy:
     def same_offset(self, a, b) -> bool:
         """True when two offsets from the repose slope (deficits or excesses) differ by a few ulps of
         themselves only: the same emission. Late in a run they are tiny, and so is their rounding."""
-        return abs(a - b) <= SLOPE_ROUNDING * max(abs(a), abs(b)) + OFFSET_ROUNDING * self.scales["slope"]
+        return abs(a - b) <= OFFSET_RELATIVE * max(abs(a), abs(b)) + OFFSET_ROUNDING * self.scales["slope"]
 
     def positive(self, value, what: str, scale=0.0) -> bool:
         """True when value is above rounding (of a quantity of size ``scale``)."""
