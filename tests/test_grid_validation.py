@@ -393,6 +393,44 @@ def test_detachment_gives_a_front_that_retreats_to_the_wall():
     assert frozen_snapshots(run, per) == 1
 
 
+# 3.3 birth by a ramp from 0: r0 = t / 10 on the flat floor. The engine runs in float mode (the
+# front's speed is irrational), against the same grid.
+PAPER_FLOAT = tfe.ThickFlow(v=0.3, v_u=1.0, theta_f=0.5)
+RAMP_BIRTH = dict(inflow=[(0.0, 0.0), (10.0, 1.0)])
+RAMP_TIMES = (4, 8, 12, 16)
+RAMP_L = 12
+
+
+def ramp_birth_errors():
+    """Errors of the float engine's ramp birth against the grid at three resolutions, summed over the times."""
+    run = run_engine(PAPER_FLOAT, RAMP_BIRTH, [float(t) for t in RAMP_TIMES])
+    per = [compare(run, grid_states(PAPER_FLOAT, RAMP_BIRTH, RAMP_TIMES, RAMP_L, n), RAMP_L, 1e-3)
+           for n in RESOLUTIONS]
+    return run, {key: [total(e, key) for e in per] for key in ("h", "r", "edge")}
+
+
+def test_a_ramp_from_zero_gives_a_self_similar_regime_B_front():
+    """3.3: r0 = a t from 0 starts a regime-B front at the root of the birth quadratic, linear profiles behind it; the grid agrees at first order."""
+    run, errors = ramp_birth_errors()
+    s = laws.ramp_birth_front_speed(PAPER_FLOAT, 0.1, 0.0)
+    assert -0.3 < s < 0 and run.regimes == {"B"}
+    first = run.snaps[0]                                     # t = 4: nothing has reached the front yet
+    assert first.zones[0][0] == pytest.approx(4 * s, rel=1e-12)
+    assert first.r(0.0) == pytest.approx(0.4, rel=1e-12) and first.r(4 * s) == pytest.approx(0, abs=1e-12)
+    dxs = [RAMP_L / n for n in RESOLUTIONS]
+    for key, tol in (("h", 0.01), ("r", 0.01), ("edge", 0.02)):
+        slack = [2 * dx * len(RAMP_TIMES) for dx in dxs] if key == "edge" else ()
+        assert_converges(errors[key], tol, f"ramp birth: {key}", slack=slack, fall=0.6 if key != "edge" else FALL)
+
+
+def test_a_wrong_ramp_birth_speed_fails_the_comparison(monkeypatch):
+    """Negative control: a birth front 20% slower than the quadratic's root does not converge to the grid."""
+    right = laws.ramp_birth_front_speed
+    monkeypatch.setattr(laws, "ramp_birth_front_speed", lambda model, a, g: 0.8 * right(model, a, g))
+    _, errors = ramp_birth_errors()
+    assert errors["h"][-1] > 0.5 and errors["h"][-1] > 0.9 * errors["h"][0]
+
+
 # -- 2. negative controls: a wrong law fails the same comparison --------------------------------
 
 def _scaled(name, factor):

@@ -55,15 +55,9 @@ from .events import EventKind, Fired, Regime
 from .kinematics import anchored, decay_time, meeting_time
 
 __all__ = ["Boundary", "InflowWall", "Front", "Tail", "OpenEdgeBoundary", "ClosedWallBoundary",
-           "InflowSchedule", "RAMP_FROM_ZERO"]
+           "InflowSchedule"]
 
 K = EventKind
-
-RAMP_FROM_ZERO = UnsupportedRegimeError(
-    law="birth of a zone at the wall (MODEL.md 3.3)",
-    detail="the inflow ramps up continuously from 0; the laws give a front born in regime A by a "
-           "jump of r0 only: start the pouring with a jump")
-
 
 def _earlier(a, b, policy):
     """The earlier of two (time, kind) candidates; at equal times (within rounding) the first one."""
@@ -105,18 +99,26 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     return slope, ([z.upper] if len(up.breaks) <= 1 else [])
 
 
-def _empty_at(state, D, E, side) -> bool:
-    """True when nothing rolls on the end segment of a zone whose edge has r = 0 (a regime-B tail
-    or front), so that r = 0 all along that segment (MODEL.md 3.3): r_x, with these offsets, is 0.
-    Grains roll there only when r rises away from the edge (``side * r_x > 0``: side -1 below a
-    tail, +1 above a front). In exact mode the other sign is a state the laws forbid, and is left
-    to the edge's law to refuse; in float mode it can only be rounding, and counts as empty."""
+def _stretch_end(state, z, end, t):
+    """The far end of a zone's end segment, seen from its lower (end=0) or upper (end=-1) edge: the
+    nearest break of either family, or the zone's other edge."""
+    up, down = z.up, z.down
+    if end == 0:
+        marks = [z.upper.x(t)] + [f.x_of(f.lowest, t) for f in (up, down) if f.breaks]
+        return state.snap(min(marks), marks)
+    marks = [z.lower.x(t)] + [f.x_of(f.highest, t) for f in (up, down) if f.breaks]
+    return state.snap(max(marks), marks)
+
+
+def _empty_at(state, z, end, t, x, h, D, E) -> bool:
+    """True when nothing rolls on the end segment beside an edge with r = 0 (a regime-B front or
+    tail), so that r = 0 all along it (MODEL.md 3.3): r_x, with these offsets, is 0. In float mode:
+    r along the segment stays within the rounding of r at height h."""
     m = state.model
     r_x = laws.rolling_slope(m, D, E)
-    pol = state.policy
-    if pol.exact:
+    if state.policy.exact:
         return r_x == 0
-    return not pol.positive(side * r_x, "slope", laws.rolling_slope_magnitude(m, D, E))
+    return abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
 
 
 def _carries_step(state, up, end):
@@ -298,7 +300,7 @@ class Front(Boundary):
         state.commit_trail(self, x, h, t)
         self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
         touched = [self, z]
-        while self.regime is not Regime.A and _empty_at(state, D, E, 1):
+        while self.regime is not Regime.A and _empty_at(state, z, 0, t, x, h, D, E):
             x = self._collapse(state, t, x, h)
             touched.append(z.upper)
             x, h, D, E, r_front = z.edge_state(m, 0, t)
@@ -335,12 +337,7 @@ class Front(Boundary):
         end, the lowest break above (absorbed there) or the zone's upper edge. Returns that place."""
         z = self.zone
         up, down = z.up, z.down
-        marks = [z.upper.x(t)]
-        if up.breaks:
-            marks.append(up.x_of(up.lowest, t))
-        if down.breaks:
-            marks.append(down.x_of(down.lowest, t))
-        x_b = state.snap(min(marks), marks)
+        x_b = _stretch_end(state, z, 0, t)
         h_x, h_b = laws.empty_stretch_heights(state.model, h, z.h_at(state.model, x_b, t, 0))
         self.trail = (x, h_x, up.slope(0))
         state.commit_trail(self, x_b, h_b, t)
@@ -471,7 +468,7 @@ class Tail(Boundary):
         x, h, D, E, r_minus = z.edge_state(m, -1, t)
         state.commit_trail(self, x, h, t)
         self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
-        while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, D, E, -1):
+        while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, z, -1, t, x, h, D, E):
             x = self._collapse(state, t, x, h)
             touched.append(z.lower)
             x, h, D, E, r_minus = z.edge_state(m, -1, t)
@@ -498,13 +495,7 @@ class Tail(Boundary):
         end, the highest break below (absorbed there) or the zone's lower edge. Returns that place."""
         z = self.zone
         up, down = z.up, z.down
-        low = z.lower.x(t)
-        marks = [low]
-        if up.breaks:
-            marks.append(up.x_of(up.highest, t))
-        if down.breaks:
-            marks.append(down.x_of(down.highest, t))
-        x_b = state.snap(max(marks), marks)
+        x_b = _stretch_end(state, z, -1, t)
         h_b, h_x = laws.empty_stretch_heights(state.model, z.h_at(state.model, x_b, t, -1), h)
         self.trail = (x, h_x, up.slope(-1))
         state.commit_trail(self, x_b, h_b, t)
@@ -783,14 +774,13 @@ class InflowSchedule:
         z = state.wall_zone
         touched = [self]
         emitted = None
-        if after == 0 and f.slope(t) > 0:
-            raise RAMP_FROM_ZERO
+        ramps_up = after == 0 and f.slope(t) > 0
         if z is not None:
-            if after > 0:
+            if after > 0 or ramps_up:               # r0 may touch 0 and rise again: the zone stays
                 emitted, more = state.wall.emit(state, t, jump=before != after)
                 return Fired(K.INFLOW_CHANGE, state.model.zero, emitted, touched + more + [z])
             return self._stop(state, z, t, jump=before > 0, touched=touched)
-        if after > 0 and before == 0:
+        if (after > 0 and before == 0) or ramps_up:
             emitted, more = self.birth(state, t)
             return Fired(K.POURING_STARTED, state.model.zero, emitted, touched + more)
         return Fired(None, touched=touched)
@@ -805,16 +795,22 @@ class InflowSchedule:
         return Fired(K.POURING_STOPPED, zero, None, touched + tail.settle(state, t), gone=(wall,))
 
     def birth(self, state, t):
-        """A zone is born at the wall: a regime-A front and the wall's first emission (MODEL.md 3.2, 3.1).
+        """A zone is born at the wall, and the wall emits for the first time (MODEL.md 3.1, 3.2, 3.3).
 
-        Returns ``(emitted, touched)``.
+        A jump of r0 gives a regime-A front at -v. An inflow that ramps up from 0 gives a regime-B
+        front at the speed of the self-similar birth (``laws.ramp_birth_front_speed``). Returns
+        ``(emitted, touched)``.
         """
         m = state.model
         x = m.zero
+        f = state.inflow
         below = state.zones[-1] if state.zones else None
         g_val, g_slope, _ = state.static_ahead(below, x)
-        s = laws.front_regime_A_speed(m)
-        front = Front(Regime.A, x, t, s, state.paths.track)
+        if f.right(t) > 0:
+            regime, s = Regime.A, laws.front_regime_A_speed(m)
+        else:
+            regime, s = Regime.B, laws.ramp_birth_front_speed(m, f.slope(t), g_slope)
+        front = Front(regime, x, t, s, state.paths.track)
         front.ahead = g_slope
         up, down = state.new_families()
         D = laws.front_emitted_deficit(m, s, g_slope)

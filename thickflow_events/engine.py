@@ -21,7 +21,6 @@ from typing import Iterator
 import numpy as np
 
 from . import checks, fastpath, laws, profile
-from .boundaries import RAMP_FROM_ZERO
 from .errors import UnsupportedRegimeError
 from .events import Event, EventKind
 from .family import BoundaryPath
@@ -90,11 +89,12 @@ class Simulation:
         self._setup(model, inflow=inflow, initial=PiecewiseLinear(pts), ground=StaticProfile(pts), far=far,
                     time=zero, count=0, mass0=None, check=check, fast=fast, history=history)
         state = self._state
-        if inflow.right(zero) > 0:
-            _, touched = state.schedule.birth(state, zero)
+        if inflow.right(zero) > 0 or inflow.slope(zero) > 0:
+            try:
+                _, touched = state.schedule.birth(state, zero)
+            except UnsupportedRegimeError as exc:
+                raise exc.at(zero, zero) from None
             self._reschedule(touched)
-        elif inflow.slope(zero) > 0:
-            raise RAMP_FROM_ZERO.at(zero, zero)
         self._reschedule([state.schedule])
 
     @classmethod

@@ -20,6 +20,7 @@ object with ``v``, ``v_u``, ``theta_f``, ``k`` and ``c``) and works in the model
 from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
+from .numbers import square_root
 from .events import Regime
 
 __all__ = [
@@ -316,6 +317,39 @@ def slope_from_excess(model, excess):
     return model.k_theta + excess
 
 
+def ramp_birth_front_speed(model, a, g_slope):
+    """Speed of the front of a zone born at the wall by an inflow that ramps up from 0, ``r0 = a (t - t0)``,
+    onto static ground of slope ``g' <= theta_f`` (MODEL.md 3.3).
+
+    Nothing is scaled in the problem but time, so the zone is self-similar: the front leaves the
+    wall at a constant speed s in regime B (r = 0 there), h and r are linear in x and t inside.
+    With ``G = theta_f - g'``, the front's emitted deficit ``D = -s G / (v_u - s)``, the wall's
+    ``r = a (t - t0)`` and ``r_t - v r_x = -v_u D`` give ``r_x = (a + v_u D) / v``, and ``r = 0``
+    at ``x = s (t - t0)`` closes the system:
+
+        (a + v_u G) s^2 - a (v_u - v) s - a v v_u = 0,
+
+    whose roots have the product ``-a v v_u / (a + v_u G) < 0``: s is the negative one, in
+    [-v, 0) (-v exactly over a critical slope, G = 0). In exact mode the root is returned when it
+    is rational; an irrational one raises ``UnsupportedRegimeError`` naming float mode.
+    """
+    G = model.theta_f - g_slope
+    A = a + model.v_u * G
+    B = a * (model.v_u - model.v)
+    disc = B * B + 4 * A * a * model.v * model.v_u
+    root = square_root(disc)
+    if root is None:
+        raise UnsupportedRegimeError(
+            law="birth of a zone at the wall by a ramp from 0 (MODEL.md 3.3)",
+            detail=f"the front's speed is a root of ({A}) s^2 - ({B}) s - {a * model.v * model.v_u} = 0, "
+                   f"irrational here (the discriminant {disc} is not a square): an exact run has no "
+                   f"number for it; run this scenario in float mode")
+    s = (B - root) / (2 * A)
+    if s < -model.v:
+        s = -model.v                              # rounding, over a critical slope
+    return s
+
+
 def front_regime_B_speed_from_excess(model, excess, g_slope):
     """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (MODEL.md 3.2).
 
@@ -393,11 +427,6 @@ def empty_stretch_heights(model, h_low, h_high):
     """The static heights at the ends of a stretch where r = 0 all along, at an edge of a zone: nothing
     rolls there, so nothing deposits or erodes, and the stretch keeps the heights it has (MODEL.md 3.3)."""
     return h_low, h_high
-
-
-def rolling_slope_magnitude(model, deficit, excess):
-    """The size of the terms of ``r_x = (R_x - k theta_f) + k (theta_f - h_x)``, which sets its rounding in floats."""
-    return abs(excess) + abs(model.k * deficit)
 
 
 def tail_regime(regime, r_minus, r_slack):

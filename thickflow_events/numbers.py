@@ -18,7 +18,7 @@ import numbers as _abc
 from decimal import Decimal
 from fractions import Fraction
 
-__all__ = ["EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative"]
+__all__ = ["EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root"]
 
 EXACT = "exact"
 FLOAT = "float"
@@ -145,3 +145,24 @@ def nonnegative(value, name: str) -> None:
     _check_finite(value, name)
     if not value >= 0:
         raise ValueError(f"{name} must be a number >= 0 (got {value!r})")
+
+
+def square_root(value):
+    """The square root of ``value >= 0`` in its own number type, or None when it has none there.
+
+    A float gives ``math.sqrt``; an exact rational (Fraction or gmpy2.mpq) gives its exact root
+    when its numerator and denominator are perfect squares, and None otherwise (the root is
+    irrational, and an exact run has no number for it).
+
+    >>> square_root(Fraction(9, 4)), square_root(Fraction(2)), square_root(2.25)
+    (Fraction(3, 2), None, 1.5)
+    """
+    if value < 0:
+        raise ValueError(f"square_root needs a value >= 0 (got {value!r})")
+    if isinstance(value, float):
+        return math.sqrt(value)
+    num, den = int(value.numerator), int(value.denominator)
+    a, b = math.isqrt(num), math.isqrt(den)
+    if a * a != num or b * b != den:
+        return None
+    return type(value)(a, b)
