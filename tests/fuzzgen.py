@@ -390,9 +390,18 @@ def floated(scen):
 
 # --- L1 distances --------------------------------------------------------------------------------
 
+def _exact(v):
+    """v as an exact number: a float or a rational as a Fraction; an exact number of a quadratic
+    field (``thickflow_events.surd.QuadraticSurd``, which mixes exactly with Fractions) as itself."""
+    try:
+        return F(v)
+    except TypeError:
+        return v
+
+
 def _points(f):
-    """The breakpoints of a PiecewiseLinear as exact rationals (floats converted exactly)."""
-    return [(F(x), F(a), F(b)) for x, a, b in f.points]
+    """The breakpoints of a PiecewiseLinear as exact numbers (floats converted exactly)."""
+    return [(_exact(x), _exact(a), _exact(b)) for x, a, b in f.points]
 
 
 def _at(pts, const_left, const_right, x, side):
@@ -427,18 +436,18 @@ def _abs_linear_integral(dx, d0, d1):
 
 def _span(profiles, extra=()):
     """The left end of the comparison interval: the leftmost breakpoint, far boundary or pile foot."""
-    xs = [F(f.points[0][0]) for f in profiles if f.points] + [F(x) for x in extra]
+    xs = [_exact(f.points[0][0]) for f in profiles if f.points] + [_exact(x) for x in extra]
     return min(xs + [F(0)])
 
 
 def l1_distance(f, g, a, b=0):
     """Exact integral of |f - g| over [a, b] for two PiecewiseLinear functions (exact or float)."""
-    a, b = F(a), F(b)
+    a, b = _exact(a), _exact(b)
     if not a < b:
         return F(0)
     pf, pg = _points(f), _points(g)
-    cf = (F(f.constant_left), F(f.constant_right))
-    cg = (F(g.constant_left), F(g.constant_right))
+    cf = (_exact(f.constant_left), _exact(f.constant_right))
+    cg = (_exact(g.constant_left), _exact(g.constant_right))
     xs = sorted({x for x, _, _ in pf + pg if a < x < b} | {a, b})
     total = F(0)
     for x0, x1 in zip(xs, xs[1:]):
@@ -459,15 +468,15 @@ def relative_l1(r_f, h_f, r_e, h_e, left=None, extra=()):
     largest value) count as an infinite distance.
     """
     zero = F(0)
-    a = F(left) if left is not None else _span((r_f, h_f, r_e, h_e), extra)
+    a = _exact(left) if left is not None else _span((r_f, h_f, r_e, h_e), extra)
     size_r = l1_distance(r_e, _const(zero), a)
     size_h = l1_distance(h_e, _const(zero), a)
     out = []
     for f, e, size in ((r_f, r_e, size_r or size_h), (h_f, h_e, size_h or size_r)):
         size = size or F(1)
         if left is None:
-            cl_f, cl_e = F(f.constant_left), F(e.constant_left)
-            scale = max([abs(F(y)) for p in e.points for y in p[1:]] + [abs(cl_e), size / max(-a, F(1, 10**12))])
+            cl_f, cl_e = _exact(f.constant_left), _exact(e.constant_left)
+            scale = max([abs(_exact(y)) for p in e.points for y in p[1:]] + [abs(cl_e), size / max(-a, F(1, 10**12))])
             if abs(cl_f - cl_e) > TOLERANCE * scale:
                 out.append(math.inf)
                 continue

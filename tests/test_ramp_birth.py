@@ -34,12 +34,40 @@ def test_over_a_critical_pile_the_birth_front_runs_at_minus_v_exactly():
     assert sim.mass() - sim.initial_mass == sim.inflow_mass()
 
 
-def test_an_irrational_birth_speed_in_exact_mode_is_refused_naming_float_mode():
-    """Exact mode: over the flat floor the root is irrational; the refusal says so and names float mode."""
+def test_an_irrational_birth_speed_stays_exact_in_its_quadratic_field():
+    """Exact mode: over the flat floor the root is irrational; the run goes on exactly in Q(sqrt(D))."""
+    from thickflow_events.surd import QuadraticSurd
+    sim = tfe.Simulation(M, inflow=[(0, 0), (10, 1)], check=True)
+    events = sim.run_until(40)
+    s = laws.ramp_birth_front_speed(M, F(1, 10), 0)
+    assert isinstance(s, QuadraticSurd) and -M.v < s < 0
+    A, B, C = F(1, 10) + M.v_u * M.theta_f, F(1, 10) * (M.v_u - M.v), F(1, 10) * M.v * M.v_u
+    assert A * s * s - B * s - C == 0                         # the root, exactly
+    assert any(isinstance(e.time, QuadraticSurd) for e in events)
+    assert sim.mass() - sim.initial_mass == sim.inflow_mass()  # exact, with irrational breakpoints
+    approx = tfe.Simulation(MF, inflow=[(0.0, 0.0), (10.0, 1.0)])
+    floats = approx.run_until(40.0)
+    assert [e.kind for e in floats] == [e.kind for e in events]
+    assert all(f.time == pytest.approx(float(e.time), rel=1e-12) for f, e in zip(floats, events))
+    for x in (-6, -4, -2, -1, 0):
+        assert approx.h(float(x)) == pytest.approx(float(sim.h(x)), rel=1e-12, abs=1e-12)
+
+
+def test_an_exact_checkpoint_of_an_irrational_run_reloads_exactly():
+    """A checkpoint writes a + b*sqrt(d) exactly and the reloaded run gives the same events."""
+    sim = tfe.Simulation(M, inflow=[(0, 0), (10, 1)])
+    sim.run_until(25)
+    again = tfe.Simulation.from_json(sim.to_json())
+    assert again.profiles() == sim.profiles()
+    assert [(e.kind, e.time, e.x) for e in again.run_events(8)] == [(e.kind, e.time, e.x) for e in sim.run_events(8)]
+
+
+def test_a_second_independent_square_root_is_refused_naming_float_mode():
+    """Exact mode: a second birth by a ramp over ground the first one laid needs a root of a surd: refused."""
+    sim = tfe.Simulation(M, inflow=[(0, 0), (2, F(1, 5)), (2, 0), (100, 0), (110, 1)])
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
-        tfe.Simulation(M, inflow=[(0, 0), (10, 1)])
-    msg = str(info.value)
-    assert "ramp from 0" in info.value.law and "float mode" in msg and info.value.time == 0
+        sim.run_until(120)
+    assert "float mode" in str(info.value) and info.value.time == 100
 
 
 def test_float_ramp_birth_runs_and_balances_its_mass():
@@ -60,9 +88,12 @@ def test_a_restart_by_a_ramp_after_a_stop_is_born_again():
     assert sim.mass() - sim.initial_mass == pytest.approx(sim.inflow_mass(), rel=1e-12)
 
 
-def test_an_inflow_that_touches_0_and_rises_keeps_its_zone():
-    """r0 falling linearly to 0 and rising at once: the zone at the wall stays, nothing stops."""
-    sim = tfe.Simulation(MF, inflow=[(0.0, 1.0), (10.0, 0.0), (20.0, 1.0)], check=True)
-    kinds = [e.kind for e in sim.run_until(25.0)]
-    assert tfe.EventKind.POURING_STOPPED not in kinds and sim.state.wall_zone is not None
-    assert sim.mass() - sim.initial_mass == pytest.approx(sim.inflow_mass(), rel=1e-12)
+def test_an_inflow_that_touches_0_and_rises_ends_its_zone_and_starts_a_new_one():
+    """r0 falling linearly to 0 and rising at once: the zone gets a regime-B tail at the wall as a new zone is born there."""
+    sim = tfe.Simulation(M, inflow=[(0, 1), (20, 1), (24, 0), (30, 1)], check=True)
+    events = sim.run_until(25)
+    assert [e.kind for e in events if e.time == 24] == [tfe.EventKind.POURING_STOPPED]
+    assert len(sim.state.zones) == 2 and sim.state.zones[0].upper.regime is tfe.events.Regime.B
+    assert sim.state.zones[1].lower.regime is tfe.events.Regime.B and sim.state.wall_zone is sim.state.zones[1]
+    assert sim.zones()[0][1] < -M.v * 1                       # the regime-B tail born at t = 24 outruns the grains
+    assert sim.mass() - sim.initial_mass == sim.inflow_mass()

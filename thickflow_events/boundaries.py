@@ -776,10 +776,17 @@ class InflowSchedule:
         emitted = None
         ramps_up = after == 0 and f.slope(t) > 0
         if z is not None:
-            if after > 0 or ramps_up:               # r0 may touch 0 and rise again: the zone stays
+            if after > 0:
                 emitted, more = state.wall.emit(state, t, jump=before != after)
                 return Fired(K.INFLOW_CHANGE, state.model.zero, emitted, touched + more + [z])
-            return self._stop(state, z, t, jump=before > 0, touched=touched)
+            stopped = self._stop(state, z, t, jump=before > 0, touched=touched)
+            if not ramps_up:
+                return stopped
+            # r0 reaches 0 (by a jump or a ramp) and ramps up at once: the grains that leave the
+            # wall at this instant carry r = 0, so the zone ends there with a tail, and a new zone
+            # is born by the ramp (MODEL.md 3.3)
+            emitted, more = self.birth(state, t)
+            return Fired(K.POURING_STOPPED, state.model.zero, emitted, stopped.touched + more)
         if (after > 0 and before == 0) or ramps_up:
             emitted, more = self.birth(state, t)
             return Fired(K.POURING_STARTED, state.model.zero, emitted, touched + more)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
 from .numbers import square_root
+from .surd import QuadraticSurd
 from .events import Regime
 
 __all__ = [
@@ -330,20 +331,21 @@ def ramp_birth_front_speed(model, a, g_slope):
         (a + v_u G) s^2 - a (v_u - v) s - a v v_u = 0,
 
     whose roots have the product ``-a v v_u / (a + v_u G) < 0``: s is the negative one, in
-    [-v, 0) (-v exactly over a critical slope, G = 0). In exact mode the root is returned when it
-    is rational; an irrational one raises ``UnsupportedRegimeError`` naming float mode.
+    [-v, 0) (-v exactly over a critical slope, G = 0). In exact mode an irrational root is an exact
+    ``QuadraticSurd`` of Q(sqrt(discriminant)), and the run goes on in that field.
     """
     G = model.theta_f - g_slope
     A = a + model.v_u * G
     B = a * (model.v_u - model.v)
     disc = B * B + 4 * A * a * model.v * model.v_u
-    root = square_root(disc)
-    if root is None:
+    if isinstance(disc, QuadraticSurd):
         raise UnsupportedRegimeError(
             law="birth of a zone at the wall by a ramp from 0 (MODEL.md 3.3)",
-            detail=f"the front's speed is a root of ({A}) s^2 - ({B}) s - {a * model.v * model.v_u} = 0, "
-                   f"irrational here (the discriminant {disc} is not a square): an exact run has no "
-                   f"number for it; run this scenario in float mode")
+            detail=f"the front's speed needs the square root of {disc}, itself a number with a square "
+                   f"root: an exact run holds one square root; run this scenario in float mode")
+    root = square_root(disc)
+    if root is None:                              # exact, irrational: a number of Q(sqrt(disc))
+        root = QuadraticSurd(0 * disc, 0 * disc + 1, disc)
     s = (B - root) / (2 * A)
     if s < -model.v:
         s = -model.v                              # rounding, over a critical slope

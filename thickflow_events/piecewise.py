@@ -54,6 +54,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from .surd import QuadraticSurd
+
 __all__ = ["PiecewiseLinear"]
 
 
@@ -62,8 +64,8 @@ __all__ = ["PiecewiseLinear"]
 # ----------------------------------------------------------------------------
 
 def _is_exact(v) -> bool:
-    """True if ``v`` is an exact rational number (int or Fraction)."""
-    return isinstance(v, numbers.Rational)
+    """True for an exact number: an int, a Fraction (any Rational) or a ``QuadraticSurd``."""
+    return isinstance(v, (numbers.Rational, QuadraticSurd))
 
 
 def _div(a, b):
@@ -82,7 +84,7 @@ def _as_real(v, where: str):
         return int(v)
     if isinstance(v, np.floating):
         v = float(v)
-    elif not isinstance(v, numbers.Real):
+    elif not isinstance(v, (numbers.Real, QuadraticSurd)):
         raise TypeError(
             f"{where} must be a real number (int, Fraction or float), "
             f"got {type(v).__name__} {v!r}"
@@ -307,7 +309,7 @@ class PiecewiseLinear:
             return int(x)
         if isinstance(x, np.floating):
             x = float(x)
-        elif not isinstance(x, numbers.Real):
+        elif not isinstance(x, (numbers.Real, QuadraticSurd)):
             raise TypeError(
                 f"expected a real number or a numpy array, got "
                 f"{type(x).__name__} {x!r}")
@@ -595,7 +597,7 @@ class PiecewiseLinear:
             return int(c)
         if isinstance(c, np.floating):
             c = float(c)
-        elif not isinstance(c, numbers.Real):
+        elif not isinstance(c, (numbers.Real, QuadraticSurd)):
             return NotImplemented
         if self._exact and not _is_exact(c):
             raise _exact_float_error(c, "combining it with", sampling=False)

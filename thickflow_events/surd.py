@@ -1,0 +1,217 @@
+"""Exact numbers of one quadratic field: ``a + b sqrt(d)`` with a, b rational and d a fixed non-square.
+
+An exact run whose laws need one square root (the speed of a zone born by a ramp from 0, MODEL.md
+3.3) stays exact: every later law is rational in its inputs, so every number of the run lies in
+Q(sqrt(d)). ``QuadraticSurd`` is that number. Its arithmetic and comparisons are exact (the sign
+of ``a + b sqrt(d)`` is decided from ``a^2`` against ``b^2 d``), a result whose surd part vanishes
+is the plain rational, and mixing two different fields raises ``UnsupportedRegimeError``: a run
+that would need a second, independent root is refused, and float mode is the way on.
+
+>>> from fractions import Fraction as F
+>>> x = QuadraticSurd(F(1), F(1), F(2))           # 1 + sqrt(2)
+>>> x * x                                         # 3 + 2 sqrt(2)
+QuadraticSurd('3', '2', '2')
+>>> (x - 1) * (x - 1), x > F(24, 10), x < F(25, 10)
+(Fraction(2, 1), True, True)
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from .errors import UnsupportedRegimeError
+
+__all__ = ["QuadraticSurd"]
+
+_TEXT = re.compile(r"^\s*(\S+)\s*([+-])\s*(\S+)\*sqrt\((\S+)\)\s*$")
+
+
+class QuadraticSurd:
+    """The exact number ``a + b sqrt(d)`` (b != 0, d > 0 not a square of a rational).
+
+    Arithmetic with rationals (int, Fraction, gmpy2.mpq) and with numbers of the same field is
+    exact; with a float it gives a float. Build one through ``make``, which returns the plain
+    rational when b = 0.
+    """
+
+    __slots__ = ("a", "b", "d")
+
+    def __init__(self, a, b, d):
+        self.a, self.b, self.d = a, b, d
+
+    @classmethod
+    def make(cls, a, b, d):
+        """``a + b sqrt(d)``: the rational a itself when b is 0."""
+        return a if b == 0 else cls(a, b, d)
+
+    # --- coercion ------------------------------------------------------------------------------
+
+    def _parts(self, other):
+        """``(a, b)`` of other in this field, or None for a float (and NotImplemented otherwise)."""
+        if isinstance(other, QuadraticSurd):
+            if other.d != self.d:
+                raise UnsupportedRegimeError(
+                    law="exact arithmetic (MODEL.md 3.6)",
+                    detail=f"this run needs two independent square roots, sqrt({self.d}) and sqrt({other.d}); "
+                           f"an exact run holds one: run this scenario in float mode")
+            return other.a, other.b
+        if isinstance(other, float):
+            return None
+        if isinstance(other, int) or hasattr(other, "denominator"):
+            return other, 0 * other
+        return NotImplemented
+
+    # --- arithmetic ----------------------------------------------------------------------------
+
+    def __add__(self, other):
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            return float(self) + other
+        return QuadraticSurd.make(self.a + p[0], self.b + p[1], self.d)
+
+    __radd__ = __add__
+
+    def __sub__(self, other):
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            return float(self) - other
+        return QuadraticSurd.make(self.a - p[0], self.b - p[1], self.d)
+
+    def __rsub__(self, other):
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            return other - float(self)
+        return QuadraticSurd.make(p[0] - self.a, p[1] - self.b, self.d)
+
+    def __mul__(self, other):
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            return float(self) * other
+        c, e = p
+        return QuadraticSurd.make(self.a * c + self.b * e * self.d, self.a * e + self.b * c, self.d)
+
+    __rmul__ = __mul__
+
+    def _inverse(self):
+        norm = self.a * self.a - self.b * self.b * self.d      # never 0: sqrt(d) is irrational
+        return QuadraticSurd(self.a / norm, -self.b / norm, self.d)
+
+    def __truediv__(self, other):
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            return float(self) / other
+        if isinstance(other, QuadraticSurd):
+            return self * other._inverse()
+        if other == 0:
+            raise ZeroDivisionError("QuadraticSurd division by zero")
+        return QuadraticSurd.make(self.a / other, self.b / other, self.d)
+
+    def __rtruediv__(self, other):
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            return other / float(self)
+        return self._inverse() * other
+
+    def __neg__(self):
+        return QuadraticSurd(-self.a, -self.b, self.d)
+
+    def __pos__(self):
+        return self
+
+    def __abs__(self):
+        return -self if self._sign() < 0 else self
+
+    # --- order ---------------------------------------------------------------------------------
+
+    def _sign(self) -> int:
+        """The exact sign of ``a + b sqrt(d)`` (never 0)."""
+        a, b = self.a, self.b
+        if a >= 0 and b > 0:
+            return 1
+        if a <= 0 and b < 0:
+            return -1
+        return (1 if a > 0 else -1) if a * a > b * b * self.d else (1 if b > 0 else -1)
+
+    def _cmp(self, other):
+        """The sign of self - other, or NotImplemented."""
+        p = self._parts(other)
+        if p is NotImplemented:
+            return p
+        if p is None:
+            x = float(self)
+            return (x > other) - (x < other)
+        if p[1] == self.b:
+            return (self.a > p[0]) - (self.a < p[0])
+        return QuadraticSurd(self.a - p[0], self.b - p[1], self.d)._sign()
+
+    def __lt__(self, other):
+        c = self._cmp(other)
+        return c if c is NotImplemented else c < 0
+
+    def __le__(self, other):
+        c = self._cmp(other)
+        return c if c is NotImplemented else c <= 0
+
+    def __gt__(self, other):
+        c = self._cmp(other)
+        return c if c is NotImplemented else c > 0
+
+    def __ge__(self, other):
+        c = self._cmp(other)
+        return c if c is NotImplemented else c >= 0
+
+    def __eq__(self, other):
+        if isinstance(other, QuadraticSurd):
+            return (self.a, self.b, self.d) == (other.a, other.b, other.d)
+        if isinstance(other, float) or isinstance(other, int) or hasattr(other, "denominator"):
+            return False                          # an irrational number equals no rational, and no float
+        return NotImplemented
+
+    def __ne__(self, other):
+        eq = self.__eq__(other)
+        return eq if eq is NotImplemented else not eq
+
+    def __hash__(self):
+        return hash((QuadraticSurd, self.a, self.b, self.d))
+
+    def __bool__(self):
+        return True
+
+    # --- conversions ---------------------------------------------------------------------------
+
+    def __float__(self):
+        return float(self.a) + float(self.b) * math.sqrt(float(self.d))
+
+    def __repr__(self):
+        return f"QuadraticSurd('{self.a}', '{self.b}', '{self.d}')"
+
+    def __str__(self):
+        sign = "-" if self.b < 0 else "+"
+        return f"{self.a}{sign}{abs(self.b)}*sqrt({self.d})"
+
+    @classmethod
+    def parse(cls, text: str, rational):
+        """Read ``str(x)`` back ("a+b*sqrt(d)"), with a, b, d as ``rational``; ValueError otherwise."""
+        m = _TEXT.match(text)
+        if m is None:
+            raise ValueError(f"not a number of the form a+b*sqrt(d): {text!r}")
+        a, sign, b, d = m.groups()
+        b = rational(b)
+        return cls.make(rational(a), -b if sign == "-" else b, rational(d))
+
+    def __reduce__(self):
+        return (QuadraticSurd, (self.a, self.b, self.d))
+
