@@ -128,13 +128,14 @@ def test_detachment_splits_a_zone_in_two():
     assert lower.upper.path_kind == "tail" and upper.lower.path_kind == "front"
 
 
-def test_ramp_from_zero_is_unsupported_with_time_place_and_law():
-    """An inflow that ramps up continuously from 0 raises UnsupportedRegimeError naming the law."""
+def test_ramp_from_zero_after_a_stop_starts_a_new_zone():
+    """An inflow that ramps up continuously from 0 after a stop starts a zone at the wall, with a regime-B front (MODEL.md 3.3)."""
     sim = tfe.Simulation(M, inflow=[(0, 1), (5, 1), (5, 0), (10, 0), (20, 1)])
-    with pytest.raises(tfe.UnsupportedRegimeError) as info:
-        sim.run_until(F(50))
-    err = info.value
-    assert err.time == 10 and err.x == 0 and "MODEL.md 3.3" in err.law
+    events = sim.run_until(F(12))
+    born = [e for e in events if e.kind is tfe.EventKind.POURING_STARTED]
+    assert [(e.time, e.x) for e in born] == [(10, 0)]
+    assert sim.state.wall_zone.lower.regime == "B" and sim.state.wall_zone.lower.speed < 0
+    assert sim.mass() - sim.initial_mass == sim.inflow_mass()
 
 
 @pytest.mark.parametrize("pile,word", [
@@ -196,8 +197,9 @@ def test_zones_front_and_regime_through_a_stop():
     assert sim.front is None
 
 
-def test_ramp_from_zero_at_the_start_is_unsupported():
-    """A schedule that ramps up from 0 at t = 0 is refused at once, naming t = 0, x = 0 and the law."""
-    with pytest.raises(tfe.UnsupportedRegimeError) as info:
-        tfe.Simulation(M, inflow=[(0, 0), (10, 1)])
-    assert info.value.time == 0 and info.value.x == 0 and "MODEL.md 3.3" in info.value.law
+def test_ramp_from_zero_at_the_start_is_born_at_once():
+    """A schedule that ramps up from 0 at t = 0 starts its zone at once, its front leaving the wall at the birth speed."""
+    sim = tfe.Simulation(M, inflow=[(0, 0), (10, 1)])
+    assert sim.regime == "B" and sim.front == 0
+    sim.run_until(1)
+    assert sim.front == tfe.laws.ramp_birth_front_speed(M, F(1, 10), 0) and sim.r(0) == F(1, 10)

@@ -112,13 +112,16 @@ def _stretch_end(state, z, end, t):
 
 def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     """True when nothing rolls on the end segment beside an edge with r = 0 (a regime-B front or
-    tail), so that r = 0 all along it (MODEL.md 3.3): r_x, with these offsets, is 0. In float mode:
-    r along the segment stays within the rounding of r at height h."""
+    tail), so that r = 0 all along it (MODEL.md 3.3): r_x, with these offsets, is 0. Grains roll
+    there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail). In
+    float mode a computed r_x that does not rise counts as 0 when r along the segment stays within
+    the rounding of r at height h (beyond that, the edge's law refuses the state)."""
     m = state.model
     r_x = laws.rolling_slope(m, D, E)
     if state.policy.exact:
         return r_x == 0
-    return abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
+    rises = r_x > 0 if end == 0 else r_x < 0
+    return not rises and abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
 
 
 def _carries_step(state, up, end):

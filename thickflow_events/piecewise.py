@@ -229,7 +229,8 @@ class PiecewiseLinear:
         s(self, "_cl", cl)
         s(self, "_cr", cr)
         s(self, "_exact", inexact is None)
-        s(self, "_zero", type(cl)(0) if inexact is None else type(inexact)(0))
+        s(self, "_zero", (cl - cl if isinstance(cl, QuadraticSurd) else type(cl)(0)) if inexact is None
+          else type(inexact)(0))
         s(self, "_hash", None)
         s(self, "_cum", None)
         s(self, "_farr", None)

@@ -1,0 +1,75 @@
+"""QuadraticSurd: exact arithmetic and order in Q(sqrt(d)), checked against 60-digit decimals."""
+
+from decimal import Decimal, getcontext
+from fractions import Fraction as F
+
+import pytest
+from hypothesis import given, strategies as st
+
+import thickflow_events as tfe
+from thickflow_events.surd import QuadraticSurd
+
+getcontext().prec = 60
+
+rationals = st.fractions(min_value=-50, max_value=50, max_denominator=40)
+D = F(7, 3)
+
+
+def dec(x):
+    """x as a 60-digit decimal."""
+    if isinstance(x, QuadraticSurd):
+        return dec(x.a) + dec(x.b) * dec(x.d).sqrt()
+    return Decimal(x.numerator) / Decimal(x.denominator)
+
+
+def surds():
+    return st.builds(lambda a, b: QuadraticSurd.make(a, b, D), rationals, rationals)
+
+
+@given(surds(), surds())
+def test_arithmetic_agrees_with_decimals(x, y):
+    """+, -, * and / give the exact field element whose value the decimals give."""
+    tol = Decimal(10) ** -40
+    for got, want in ((x + y, dec(x) + dec(y)), (x - y, dec(x) - dec(y)), (x * y, dec(x) * dec(y))):
+        assert abs(dec(got) - want) <= tol * (1 + abs(want))
+    if y != 0:
+        assert abs(dec(x / y) - dec(x) / dec(y)) <= tol * (1 + abs(dec(x) / dec(y)))
+
+
+@given(surds(), surds())
+def test_order_is_exact(x, y):
+    """<, == and > agree with the decimals, and a surd part never vanishes into equality."""
+    dx, dy = dec(x), dec(y)
+    assert (x < y) == (dx < dy) and (x > y) == (dx > dy) and (x == y) == (dx == dy)
+    assert (x <= y) == (not x > y)
+
+
+@given(rationals, rationals)
+def test_mixing_with_fractions_is_exact_both_ways(q, p):
+    """Fraction op surd and surd op Fraction are exact; a vanishing surd part gives the Fraction back."""
+    x = QuadraticSurd(p, F(1), D)
+    assert q + x == x + q and (q - x) == -(x - q) and q * x == x * q
+    assert (x - QuadraticSurd(F(0), F(1), D)) == p and isinstance(x - QuadraticSurd(F(0), F(1), D), F)
+    assert (q < x) == (dec(q) < dec(x)) and (x != q)
+
+
+def test_an_irrational_number_equals_no_float():
+    """No float equals an irrational number, so a float comparison cannot pass for an exact one."""
+    x = QuadraticSurd(F(0), F(1), F(2))
+    assert x != float(x) and float(x) == pytest.approx(2 ** 0.5)
+    assert x + 0.5 == pytest.approx(2 ** 0.5 + 0.5)          # with a float: a float
+
+
+def test_two_fields_do_not_mix():
+    """A number of Q(sqrt 2) and one of Q(sqrt 3) in one operation: refused, naming float mode."""
+    with pytest.raises(tfe.UnsupportedRegimeError, match="float mode"):
+        QuadraticSurd(F(0), F(1), F(2)) + QuadraticSurd(F(0), F(1), F(3))
+
+
+def test_text_round_trip():
+    """str() and parse() are inverse, and the text is 'a+b*sqrt(d)'."""
+    x = QuadraticSurd(F(-3, 4), F(-5, 7), F(11, 2))
+    assert str(x) == "-3/4-5/7*sqrt(11/2)"
+    assert QuadraticSurd.parse(str(x), F) == x
+    with pytest.raises(ValueError):
+        QuadraticSurd.parse("1/2", F)
