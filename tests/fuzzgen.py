@@ -24,7 +24,7 @@ The draws are much wider than those of ``scenarios.py``:
   theta_f), and general random piles;
 - inflow: constant, short schedules, and schedules of 10-40 pieces with ramps, jumps, stops and
   restarts close together; a share of them ramps up continuously from 0 (at t = 0 or after a
-  stop), which the laws of MODEL.md 3.1 leave open (MODEL.md 7);
+  stop), which the laws of docs/model.md §3.1 leave open (docs/model.md §7);
 - far boundaries: ``OpenEdge(at=-L)`` and ``ClosedWall(at=-L)``, at the pile's foot, a hair left
   of it, further out, or close to the inflow wall (the pile then shrunk to fit).
 

@@ -1,8 +1,8 @@
 """An independent first-order finite-volume solver for the thick-flow sandpile equations.
 
-It exists to check the exact event engine (MODEL.md section 6), so it shares no code with
-``thickflow_events`` and knows none of the boundary laws of MODEL.md section 3: it only
-discretises the equations (MODEL.md section 1) on x in [-L, 0]:
+It exists to check the exact event engine (docs/model.md §6), so it shares no code with
+``thickflow_events`` and knows none of the boundary laws of docs/model.md §3: it only
+discretises the equations (docs/model.md §1) on x in [-L, 0]:
 
     r_t - v r_x = v_u (h_x - theta_f),   h_t = -v_u (h_x - theta_f)   where r > 0,
     h_t = 0                                                             where r = 0.
@@ -34,7 +34,7 @@ One step of length dt (explicit, all from the state at the start of the step):
 dt = cfl dx / max(v, v_u). The scheme converges slowly: numerical diffusion smears jumps over
 a width ~ sqrt(dx t), so near fronts errors fall like dx^(1/2) (tests/test_grid_solver.py
 measures orders 0.35 to 0.5 for the paper's problem). It also damps the closed-wall
-oscillation of MODEL.md 3.5, which the exact solution does not; the damping per period is
+oscillation of docs/model.md §3.5, which the exact solution does not; the damping per period is
 roughly proportional to dx. h0 is taken as given: slopes above theta_f are not rejected, they
 stay frozen until grains roll over them and then erode.
 
@@ -63,7 +63,7 @@ def _positive(name: str, value: float) -> float:
 class GridSolver:
     """First-order finite-volume solver on [-L, 0]; see the module docstring for the scheme.
 
-    Parameters: ``v``, ``v_u``, ``theta_f`` as in MODEL.md; ``L`` the domain length;
+    Parameters: ``v``, ``v_u``, ``theta_f`` as in docs/model.md; ``L`` the domain length;
     ``n_cells`` the number of cells; ``cfl`` in (0, 1]; ``h0`` a vectorised callable giving
     the initial static profile (default 0), sampled at cell centres; ``inflow`` a callable
     r0(t) >= 0 or a constant; ``far`` one of "floor", "open_edge", "closed_wall".

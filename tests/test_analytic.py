@@ -1,4 +1,4 @@
-"""Tests of the closed-form pouring solution (thickflow_events.analytic, MODEL.md section 4).
+"""Tests of the closed-form pouring solution (thickflow_events.analytic, docs/model.md §4).
 
 The oracle is checked against the equations themselves, not against its own code: event times
 against the characteristic lines, profiles against the PDE (exact finite differences of linear
@@ -388,7 +388,7 @@ def test_pde_holds_inside_regions(p, m, u, data):
     hx = dx(s.h)
     assert dt(s.h) == -vu * (hx - th)
     assert dt(s.r) - v * dx(s.r) == vu * (hx - th)
-    assert 0 < hx < th  # below repose: grains deposit (MODEL.md 2)
+    assert 0 < hx < th  # below repose: grains deposit (docs/model.md §2)
     assert s.r(x, t) > 0 and s.h(x, t) > 0
 
 
@@ -463,7 +463,7 @@ def test_invariants_of_model_section5(p, m, u, w, grow):
 @SETTINGS
 @given(params, positive, st.integers(min_value=0, max_value=5), unit, closed_unit)
 def test_scaling_laws(p, a, m, u, w):
-    """r0 -> a r0 scales x, t, r, h by a; (v, v_u) -> b (v, v_u) divides t by b (MODEL.md 5), exactly."""
+    """r0 -> a r0 scales x, t, r, h by a; (v, v_u) -> b (v, v_u) divides t by b (docs/model.md §5), exactly."""
     v, vu, th, r0 = p
     s = sol(p)
     sa = PouringSolution(v, vu, th, a * r0)
@@ -481,7 +481,7 @@ def test_scaling_laws(p, a, m, u, w):
 @SETTINGS
 @given(params, st.integers(min_value=1, max_value=5), unit)
 def test_agrees_with_boundary_laws_of_model_section3(p, m, u):
-    """The oracle obeys MODEL.md 3.1 (wall emits R_x) and 3.2 (regime-B speed and emitted slope)."""
+    """The oracle obeys docs/model.md §3.1 (wall emits R_x) and 3.2 (regime-B speed and emitted slope)."""
     s = sol(p)
     v, vu, th = p[0], p[1], p[2]
     k = vu / (v + vu)
@@ -577,7 +577,7 @@ def test_long_time_front_is_negative(p, t):
 
 
 def test_slips_in_the_paper_are_listed():
-    """The four slips of MODEL.md section 4 are listed, each with its correction."""
+    """The four slips of docs/model.md §4 are listed, each with its correction."""
     slips = analytic.SLIPS_IN_THE_PAPER
     assert len(slips) == 4
     assert "v v_u/(v + 2 v_u)" in slips[0]

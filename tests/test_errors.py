@@ -115,7 +115,7 @@ def test_unsupported_state_names_time_place_and_law():
         sim.step()
     err = info.value
     assert err.time == Fraction(26, 3) and err.x == Fraction(-13, 5)
-    assert "MODEL.md 3.2" in err.law and "t = 26/3" in str(err) and "x = -13/5" in str(err)
+    assert "docs/model.md §3.2" in err.law and "t = 26/3" in str(err) and "x = -13/5" in str(err)
     assert "retreating front" in err.law
 
 

@@ -1,4 +1,4 @@
-"""Finite tables and closed cells (MODEL.md 3.5): exact checks."""
+"""Finite tables and closed cells (docs/model.md §3.5): exact checks."""
 
 from fractions import Fraction as F
 

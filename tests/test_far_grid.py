@@ -1,11 +1,11 @@
-"""Far boundaries at x = -L (MODEL.md 3.5), confirmed against the independent finite-volume solver.
+"""Far boundaries at x = -L (docs/model.md §3.5), confirmed against the independent finite-volume solver.
 
 The engine's open edge (``tfe.OpenEdge``) and closed wall (``tfe.ClosedWall``) are compared with
 ``GridSolver(..., far="open_edge")`` and ``far="closed_wall"`` (tests/grid_solver.py), which know
 none of the boundary laws: the grid only discretises the equations with h(-L) held fixed, or with
 no flux through -L. Each comparison runs the grid at three resolutions; the error must fall by a
 clear factor with each halving of dx (the scheme converges like dx^(1/2) near jumps and fronts),
-and the finest error must lie below a stated tolerance. The exact claims of MODEL.md 3.5 (event
+and the finest error must lie below a stated tolerance. The exact claims of docs/model.md §3.5 (event
 times, the reflected step, the steady state, the period of a closed cell) are checked on the
 engine exactly, in rationals.
 
@@ -176,10 +176,10 @@ def amplitudes(values, periods, per_period):
 # -- 1. the open edge: L = 10 -----------------------------------------------------------------
 
 L_EDGE = 10
-M3 = 3 * V + 4 * VU                                    # V_m of MODEL.md 4, m = 3
-# MODEL.md 4: for t_5 < t < t_7 the front is at -6 (v+v_u)^2 r0 / (v_u V_3 theta_f) - v v_u t / V_3
+M3 = 3 * V + 4 * VU                                    # V_m of docs/model.md §4, m = 3
+# docs/model.md §4: for t_5 < t < t_7 the front is at -6 (v+v_u)^2 r0 / (v_u V_3 theta_f) - v v_u t / V_3
 T_EDGE = (L_EDGE - 6 * (V + VU) ** 2 * R0 / (VU * M3 * THETA)) * M3 / (V * VU)
-T_STEADY = T_EDGE + L_EDGE / VU + L_EDGE / V           # MODEL.md 3.5
+T_STEADY = T_EDGE + L_EDGE / VU + L_EDGE / V           # docs/model.md §3.5
 EDGE_SNAPS = tuple(F(t) for t in (50, 90, 98, 104, 120, 140, 150)) + (T_STEADY, T_STEADY + 2)
 
 
@@ -187,7 +187,7 @@ def test_open_edge_profiles_converge():
     """Before and after the front falls off an open edge, the grid's h and r converge to the engine's."""
     run = engine_run("open_edge", L_EDGE, POUR, EDGE_SNAPS)
     ev = first_event(run, "front_at_edge")
-    assert ev[1:3] == (T_EDGE, -L_EDGE), f"front reached the edge at {ev[1:3]}, MODEL.md 4 gives {T_EDGE}"
+    assert ev[1:3] == (T_EDGE, -L_EDGE), f"front reached the edge at {ev[1:3]}, docs/model.md §4 gives {T_EDGE}"
     # before t_edge the edge is not felt: the profiles are those of the infinite floor, exactly
     free = tfe.Simulation(PAPER, r0=R0)
     for t in (F(50), F(90)):
@@ -223,7 +223,7 @@ def test_open_edge_steady_state():
     """At t_edge + L/v_u + L/v the pile is steady, h = theta_f (x + L), r = r0, spilling v r0; the grid converges to it."""
     run = engine_run("open_edge", L_EDGE, POUR, EDGE_SNAPS)
     ev = first_event(run, "steady_state")
-    assert ev[1] == T_STEADY, f"steady state at {ev[1]}, MODEL.md 3.5 gives {T_STEADY}"
+    assert ev[1] == T_STEADY, f"steady state at {ev[1]}, docs/model.md §3.5 gives {T_STEADY}"
     xs = [F(-L_EDGE * j, 50) for j in range(51)]
     for t in (T_STEADY, T_STEADY + 2, F(150)):
         s = run.snaps[t]
@@ -254,7 +254,7 @@ def cell_period(L):
 
 CELL2_SNAPS = tuple(F(t) for t in (5, 7, 8, 10, 15, 20, 30))
 CELL5_SNAPS = tuple(F(t) for t in (20, F(55, 2), 30, 33, 40, 50, 70))
-# the oscillation is sampled from the front's arrival at the wall (L/v for L = 2; MODEL.md 4 with
+# the oscillation is sampled from the front's arrival at the wall (L/v for L = 2; docs/model.md §4 with
 # m = 1 for L = 5), over PERIODS[L] periods, PER_PERIOD samples each
 T_ARR = {2: F(2) / V, 5: (5 - (V + VU) ** 2 * R0 / (VU * (V + 2 * VU) * THETA)) * (V + 2 * VU) / (V * VU)}
 PERIODS = {2: 5, 5: 4}
@@ -278,7 +278,7 @@ def test_closed_wall_regime_A_step():
     ev = first_event(run, "front_at_closed_wall")
     assert ev[1:] == (F(L) / V, -L, "A"), f"arrival {ev}, expected t = L/v in regime A"
     assert run.sim.cell_period == cell_period(L)
-    r_minus = R0 - K * THETA * L                     # MODEL.md 4: r = r0 + k theta_f x behind the front
+    r_minus = R0 - K * THETA * L                     # docs/model.md §4: r = r0 + k theta_f x behind the front
     height = (1 + V / VU) * r_minus
     drops = []
     for t in (F(7), F(8)):
@@ -311,7 +311,7 @@ def test_closed_wall_regime_B_arrival():
     L = 5
     run = cell_engine(L)
     ev = first_event(run, "front_at_closed_wall")
-    assert ev[1:] == (T_ARR[L], -L, "B"), f"arrival {ev}, expected t = {T_ARR[L]} (MODEL.md 4, m = 1) in regime B"
+    assert ev[1:] == (T_ARR[L], -L, "B"), f"arrival {ev}, expected t = {T_ARR[L]} (docs/model.md §4, m = 1) in regime B"
     assert run.sim.cell_period == cell_period(L)
     for t, s in run.snaps.items():
         assert s["h"].jumps == () and s["r"].jumps == (), f"t = {t}: jumps in h {s['h'].jumps} or r {s['r'].jumps}"

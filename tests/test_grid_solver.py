@@ -1,8 +1,8 @@
 """Tests of the independent finite-volume grid solver (tests/grid_solver.py) itself.
 
-The grid solver validates the exact engine (MODEL.md section 6), so it must first be shown to
-conserve mass, keep r >= 0 and h >= h0, converge to the paper's solution (MODEL.md section 4)
-and reproduce the far-boundary behaviour of MODEL.md 3.5. Nothing here imports thickflow_events:
+The grid solver validates the exact engine (docs/model.md §6), so it must first be shown to
+conserve mass, keep r >= 0 and h >= h0, converge to the paper's solution (docs/model.md §4)
+and reproduce the far-boundary behaviour of docs/model.md §3.5. Nothing here imports thickflow_events:
 the closed forms are written out inline.
 """
 
@@ -134,7 +134,7 @@ def test_static_pile_stays_frozen_without_grains(far):
 # -- 3. convergence to the paper's solution ---------------------------------------------
 
 def _t_odd(m):
-    """t_{2m-1} of MODEL.md section 4."""
+    """t_{2m-1} of docs/model.md §4."""
     return (m / 2) * (V + V_U) * ((m - 1) * V + (m + 1) * V_U) * R0 / (V * V_U ** 2 * THETA_F)
 
 
@@ -172,7 +172,7 @@ def _exact_h(x, t):
 
 
 def test_exact_forms_are_consistent():
-    """The inline closed forms agree with MODEL.md: h(0, t_4) = 2 (v+v_u) r0/v_u, h = 0 at the
+    """The inline closed forms agree with docs/model.md: h(0, t_4) = 2 (v+v_u) r0/v_u, h = 0 at the
     front, the front at -m lambda at t_{2m-1}, and section 4's early-time profile."""
     lam = (V + V_U) * R0 / (V_U * THETA_F)
     assert _exact_h(np.array([0.0]), _t_even(2))[0] == pytest.approx(2 * (V + V_U) * R0 / V_U)
@@ -247,7 +247,7 @@ def _closed_wall_run(n_cells, L=2.0, periods=8, samples=40):
 
 
 def test_closed_wall_fills_at_rate_and_grid_damping_vanishes():
-    """In a closed cell h rises on average at v r0 / L (MODEL.md 3.5); the oscillation about
+    """In a closed cell h rises on average at v r0 / L (docs/model.md §3.5); the oscillation about
     steady filling decays on the grid, and decays less per period as dx shrinks (an artefact)."""
     L = 2.0
     damping = []
@@ -263,7 +263,7 @@ def test_closed_wall_fills_at_rate_and_grid_damping_vanishes():
 
 def test_closed_wall_reflects_front_as_step():
     """A regime-A front with jump Delta hitting a closed wall comes back as an uphill step in h
-    of height (1 + v/v_u) Delta, higher on the wall side, moving at v_u (MODEL.md 3.5)."""
+    of height (1 + v/v_u) Delta, higher on the wall side, moving at v_u (docs/model.md §3.5)."""
     L = 2.0
     t_wall = L / V  # < t_1, so the front arrives in regime A
     delta = R0 - V * V_U / (V + V_U) * THETA_F * t_wall  # r- = r0 - v k theta_f t
@@ -285,7 +285,7 @@ def test_closed_wall_reflects_front_as_step():
 
 def test_open_edge_reaches_steady_state():
     """Over an open edge the pile reaches h = theta_f (x + L) + h_edge, r = r0, spilling v r0,
-    at about t_edge + L/v_u + L/v (MODEL.md 3.5)."""
+    at about t_edge + L/v_u + L/v (docs/model.md §3.5)."""
     L = 3.0
     h0 = _piecewise_linear([-L, 0.0], [0.2, 0.2 + 0.1 * L])
     s = GridSolver(V, V_U, THETA_F, L=L, n_cells=240, h0=h0, inflow=R0, far="open_edge")

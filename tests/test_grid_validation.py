@@ -1,9 +1,9 @@
-"""The derived laws of MODEL.md, confirmed against the independent finite-volume solver.
+"""The derived laws of docs/model.md, confirmed against the independent finite-volume solver.
 
-MODEL.md marks three groups of boundary laws as *derived*: the retreating front (3.2, regime B
+docs/model.md marks three groups of boundary laws as *derived*: the retreating front (3.2, regime B
 with R_x <= k theta_f), the tails left when the pouring stops or a zone detaches (3.3, regimes A
 and B, and the freezing of a zone when its tail meets its front), and interior detachment (3.4).
-MODEL.md section 6 asks for them to be confirmed against a grid solver that knows none of them:
+docs/model.md §6 asks for them to be confirmed against a grid solver that knows none of them:
 ``tests/grid_solver.py`` (class GridSolver) only discretises the equations.
 
 For each law there is a named scenario whose event stream contains the law's events. The engine

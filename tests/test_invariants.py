@@ -1,4 +1,4 @@
-"""The invariants of MODEL.md section 5 hold exactly, after every event and between events."""
+"""The invariants of docs/model.md §5 hold exactly, after every event and between events."""
 
 from fractions import Fraction
 

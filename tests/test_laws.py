@@ -1,4 +1,4 @@
-"""The boundary laws (MODEL.md section 3) as pure functions: ranges and identities."""
+"""The boundary laws (docs/model.md §3) as pure functions: ranges and identities."""
 
 from fractions import Fraction
 
@@ -28,13 +28,13 @@ def test_regime_B_speed_lies_between_minus_v_and_zero(p, excess, frac):
 def test_regime_B_refuses_a_retreating_slope(p):
     """R_x <= k theta_f is outside the advancing law: it raises UnsupportedRegimeError naming the law."""
     m = model_of(p)
-    with pytest.raises(UnsupportedRegimeError, match="MODEL.md 3.2"):
+    with pytest.raises(UnsupportedRegimeError, match="docs/model.md §3.2"):
         laws.front_regime_B_speed(m, m.k * m.theta_f, 0)
 
 
 @given(paper_parameters(), positive_rationals(Fraction(0), Fraction(1)), positive_rationals(Fraction(0), Fraction(1)))
 def test_front_emission_keeps_h_continuous(p, sfrac, gfrac):
-    """The emitted slope solves d/dt h(front) = g' s with h_t = -v_u (h_x - theta_f) (MODEL.md 3.2)."""
+    """The emitted slope solves d/dt h(front) = g' s with h_t = -v_u (h_x - theta_f) (docs/model.md §3.2)."""
     m = model_of(p)
     s, g = -sfrac * m.v, gfrac * m.theta_f
     hx = laws.front_emitted_slope(m, s, g)

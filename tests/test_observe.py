@@ -1,4 +1,4 @@
-"""Streaming observables, and the long-time laws of MODEL.md section 4 over a long exact run."""
+"""Streaming observables, and the long-time laws of docs/model.md §4 over a long exact run."""
 
 import math
 from fractions import Fraction as F

@@ -134,7 +134,7 @@ def test_ramp_from_zero_is_unsupported_with_time_place_and_law():
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.run_until(F(50))
     err = info.value
-    assert err.time == 10 and err.x == 0 and "MODEL.md 3.3" in err.law
+    assert err.time == 10 and err.x == 0 and "docs/model.md §3.3" in err.law
 
 
 @pytest.mark.parametrize("pile,word", [
@@ -200,4 +200,4 @@ def test_ramp_from_zero_at_the_start_is_unsupported():
     """A schedule that ramps up from 0 at t = 0 is refused at once, naming t = 0, x = 0 and the law."""
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
         tfe.Simulation(M, inflow=[(0, 0), (10, 1)])
-    assert info.value.time == 0 and info.value.x == 0 and "MODEL.md 3.3" in info.value.law
+    assert info.value.time == 0 and info.value.x == 0 and "docs/model.md §3.3" in info.value.law

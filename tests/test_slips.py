@@ -1,4 +1,4 @@
-"""Each slip of the paper (MODEL.md section 4) is pinned: the engine and the oracle do not copy it."""
+"""Each slip of the paper (docs/model.md §4) is pinned: the engine and the oracle do not copy it."""
 
 from fractions import Fraction
 

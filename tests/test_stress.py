@@ -68,7 +68,7 @@ def outcome(seed):
     try:
         sim.run_events(EVENTS)
     except tfe.UnsupportedRegimeError as exc:
-        assert exc.time is not None and exc.x is not None and "MODEL.md" in exc.law
+        assert exc.time is not None and exc.x is not None and "docs/model.md" in exc.law
         return "unsupported"
     return "ok"
 

@@ -22,7 +22,7 @@ def slope_gap(sim, stalls):
 
 def refuse(sim, stalls):
     """An observable that refuses, as the engine does where its laws stop."""
-    raise UnsupportedRegimeError(law="test law (MODEL.md 3.6)", detail="refused on purpose",
+    raise UnsupportedRegimeError(law="test law (docs/model.md §3.6)", detail="refused on purpose",
                                  time=stalls[-1].time, x=stalls[-1].x)
 
 

@@ -1,7 +1,7 @@
 """The closed-form pouring solution of Dorogovtsev & Mendes, with the paper's slips corrected.
 
 This module is an ORACLE for the event-driven engine: it is written straight from the paper
-("How sandpiles spill", cond-mat/9905052, eqs. (3)-(13)) and MODEL.md section 4, and it imports
+("How sandpiles spill", cond-mat/9905052, eqs. (3)-(13)) and docs/model.md §4, and it imports
 nothing else from ``thickflow_events`` (only ``fractions``, ``math`` and ``numbers`` of the
 standard library).
 
@@ -27,7 +27,7 @@ floats.
 
 Slips in the paper
 ------------------
-The code and its documents do not copy these (MODEL.md section 4); see ``SLIPS_IN_THE_PAPER``:
+The code and its documents do not copy these (docs/model.md §4); see ``SLIPS_IN_THE_PAPER``:
 
 1. The text gives ``v_d = v_u / (v + 2 v_u)`` for t_1 < t < t_3. The front speed there is
    ``v_d = v v_u / (v + 2 v_u)``, which is eq. (6) with m = 1 (see ``PouringSolution.v_d``).
@@ -70,7 +70,7 @@ SLIPS_IN_THE_PAPER = [
     "Axisymmetric 3-D pile: the claim that the same equations hold ignores the geometric factor of "
     "radial spreading; it is not a feature of this model.",
 ]
-"""The four slips of the paper listed in MODEL.md section 4 (not to be copied)."""
+"""The four slips of the paper listed in docs/model.md §4 (not to be copied)."""
 
 FURTHER_SLIPS_IN_THE_PAPER = [
     "Eqs. (4) and (5) place the front at t_1 at x = -(v+v_u) r0/(v v_u theta_f), which is -t_1 "
@@ -78,7 +78,7 @@ FURTHER_SLIPS_IN_THE_PAPER = [
     "with m = 1 and the zero of r = r0 + k theta_f x both say.",
     "Eq. (10) prints the arguments of h as (region, 0); the second argument is t.",
 ]
-"""Slips found while checking the paper that MODEL.md section 4 does not list."""
+"""Slips found while checking the paper that docs/model.md §4 does not list."""
 
 
 def _is_real(value) -> bool:
@@ -153,7 +153,7 @@ def _float_or_none(compute):
 
 
 class PouringSolution:
-    """The exact solution for constant pouring r0 onto an empty floor at a wall (MODEL.md 4).
+    """The exact solution for constant pouring r0 onto an empty floor at a wall (docs/model.md §4).
 
     Parameters ``v``, ``v_u``, ``theta_f``, ``r0`` must be positive finite real numbers; ints and
     Fractions make an exact solution (every result a Fraction), any float makes a float one.
@@ -518,7 +518,7 @@ class PouringSolution:
         return m * (self.v + self.v_u) * self.r0 / self.v_u
 
     def mass(self, t):
-        """Total grains, integral of r + h over x <= 0: v r0 t (the flux v r0 through the wall; MODEL.md 1).
+        """Total grains, integral of r + h over x <= 0: v r0 t (the flux v r0 through the wall; docs/model.md §1).
 
         >>> PouringSolution(1, 2, 1, 1).mass(3)
         Fraction(3, 1)

@@ -8,7 +8,7 @@ from ``laws.py``; motion (x = x0 + s (t - t0), meeting times) from ``kinematics.
 =========================  ====================  ================================================
 kind                       owner                 what happens
 =========================  ====================  ================================================
-``zone_frozen``            ``Zone``              the two edges of a zone meet (MODEL.md 3.3)
+``zone_frozen``            ``Zone``              the two edges of a zone meet (docs/model.md §3.3)
 ``pouring_stopped``        ``InflowSchedule``    r0 reaches 0: the wall's zone gets a tail (3.3)
 ``pouring_started``        ``InflowSchedule``    r0 jumps up from 0: a zone is born at the wall
 ``inflow_change``          ``InflowSchedule``    r0 jumps or changes slope: the wall emits (3.1)
@@ -60,7 +60,7 @@ __all__ = ["Boundary", "InflowWall", "Front", "Tail", "OpenEdgeBoundary", "Close
 K = EventKind
 
 RAMP_FROM_ZERO = UnsupportedRegimeError(
-    law="birth of a zone at the wall (MODEL.md 3.3)",
+    law="birth of a zone at the wall (docs/model.md §3.3)",
     detail="the inflow ramps up continuously from 0; the laws give a front born in regime A by a "
            "jump of r0 only: start the pouring with a jump")
 
@@ -117,7 +117,7 @@ def _carries_step(state, up, end):
 def _refuse_step(state, z, end, where):
     if _carries_step(state, z.up, end):
         raise UnsupportedRegimeError(
-            law=f"{where} (MODEL.md 3.3, 3.5)",
+            law=f"{where} (docs/model.md §3.3, §3.5)",
             detail="a step in h reflected by the closed wall reaches it; the laws cover continuous h there")
 
 
@@ -196,13 +196,13 @@ class Boundary:
 
 
 class InflowWall(Boundary):
-    """The inflow wall at x = 0, where r(0, t) = r0(t) (MODEL.md 3.1). It emits downhill slopes."""
+    """The inflow wall at x = 0, where r(0, t) = r0(t) (docs/model.md §3.1). It emits downhill slopes."""
 
     __slots__ = ()
     path_kind = "wall"
 
     def emit(self, state, t, jump=False):
-        """Read the arriving uphill slope and emit the downhill slope of the wall law (MODEL.md 3.1).
+        """Read the arriving uphill slope and emit the downhill slope of the wall law (docs/model.md §3.1).
 
         Returns ``(emitted, touched)``: the emitted slope when it changed (a new downhill break),
         else None, and the owners whose certificates that changed.
@@ -241,7 +241,7 @@ class InflowWall(Boundary):
     def refuse_freezing(self, state, t) -> None:
         r0 = state.inflow.right(t)
         if state.policy.positive(r0, "r"):
-            raise UnsupportedRegimeError(law="zone at the inflow wall (MODEL.md 3.1)",
+            raise UnsupportedRegimeError(law="zone at the inflow wall (docs/model.md §3.1)",
                                          detail=f"a front reached the wall while r0 = {r0} > 0")
 
     def detach_from_zone(self, state, t) -> None:
@@ -253,7 +253,7 @@ class InflowWall(Boundary):
 
 
 class Front(Boundary):
-    """The downhill edge of a zone, in regime A, B or retreating (MODEL.md 3.2).
+    """The downhill edge of a zone, in regime A, B or retreating (docs/model.md §3.2).
 
     ``ahead`` is the static slope its motion was set with (None while it retreats).
     """
@@ -267,7 +267,7 @@ class Front(Boundary):
         self.ahead = None
 
     def settle(self, state, t):
-        """Set the motion from the regime and what arrives; emit what the law gives (MODEL.md 3.2).
+        """Set the motion from the regime and what arrives; emit what the law gives (docs/model.md §3.2).
 
         Returns ``(emitted, touched)``: the uphill slope emitted when it changed, else None, and
         the owners whose certificates may have changed.
@@ -294,7 +294,7 @@ class Front(Boundary):
             return emitted, touched
         if g_val - h > state.r_slack(h, t):
             raise UnsupportedRegimeError(
-                law="front (MODEL.md 3.2)",
+                law="front (docs/model.md §3.2)",
                 detail=f"the front reaches a cliff: the static ground ahead stands {g_val - h} above the zone; "
                        f"the laws cover a front over continuous ground")
         self.ahead = g_slope
@@ -362,7 +362,7 @@ class Front(Boundary):
         return best
 
     def fire(self, state, kind, t):
-        """Handle the front's event of ``kind`` (MODEL.md 3.2, 3.5)."""
+        """Handle the front's event of ``kind`` (docs/model.md §3.2, §3.5)."""
         z = self.zone
         x = self.x(t)
         if kind is K.DOWNHILL_AT_FRONT:
@@ -400,7 +400,7 @@ class Front(Boundary):
 
 
 class Tail(Boundary):
-    """The uphill edge of a zone once the pouring has stopped, in regime A or B (MODEL.md 3.3)."""
+    """The uphill edge of a zone once the pouring has stopped, in regime A or B (docs/model.md §3.3)."""
 
     __slots__ = ("regime",)
     path_kind = "tail"
@@ -410,7 +410,7 @@ class Tail(Boundary):
         self.regime = regime
 
     def settle(self, state, t):
-        """Set the tail's motion from its regime and what arrives (MODEL.md 3.3); return the touched owners.
+        """Set the tail's motion from its regime and what arrives (docs/model.md §3.3); return the touched owners.
 
         The front of the zone above reads this tail's trail as its ground, so it is touched too.
         """
@@ -459,7 +459,7 @@ class Tail(Boundary):
         return best
 
     def fire(self, state, kind, t):
-        """Handle the tail's event of ``kind`` (MODEL.md 3.3)."""
+        """Handle the tail's event of ``kind`` (docs/model.md §3.3)."""
         z = self.zone
         x = self.x(t)
         if kind is K.UPHILL_AT_TAIL:
@@ -487,7 +487,7 @@ class Tail(Boundary):
 
 
 class _FarBoundary(Boundary):
-    """A far boundary at x = ``at`` (MODEL.md 3.5): one object for the run, the lower edge of the
+    """A far boundary at x = ``at`` (docs/model.md §3.5): one object for the run, the lower edge of the
     lowest zone whenever a zone reaches it."""
 
     __slots__ = ("at", "height")
@@ -547,7 +547,7 @@ class _FarBoundary(Boundary):
 
 
 class OpenEdgeBoundary(_FarBoundary):
-    """The open edge of a table: grains fall off, the static height stays fixed (MODEL.md 3.5).
+    """The open edge of a table: grains fall off, the static height stays fixed (docs/model.md §3.5).
 
     It banks the mass spilled: ``done`` up to ``since``, and r at the edge at ``since``.
     """
@@ -596,7 +596,7 @@ class OpenEdgeBoundary(_FarBoundary):
         return laws.edge_flux(state.model, self.edge_r(state, t))
 
     def steady_certificate(self, state, t):
-        """The steady state, once the zone spans the table with the steady slopes and no breaks (MODEL.md 3.5)."""
+        """The steady state, once the zone spans the table with the steady slopes and no breaks (docs/model.md §3.5)."""
         z = self.zone
         times = state.inflow.breakpoints
         if (self.steady or z.up.breaks or z.down.breaks or not state.is_wall(z.upper)
@@ -617,7 +617,7 @@ class OpenEdgeBoundary(_FarBoundary):
 
 
 class ClosedWallBoundary(_FarBoundary):
-    """The closed wall of a cell: no flux passes, r = 0 there (MODEL.md 3.5)."""
+    """The closed wall of a cell: no flux passes, r = 0 there (docs/model.md §3.5)."""
 
     __slots__ = ()
     path_kind = "closed"
@@ -626,7 +626,7 @@ class ClosedWallBoundary(_FarBoundary):
 
     def settle(self, state, t):
         """Emit what keeps r = 0 at the wall; or, when that law fails, let the zone detach from the
-        wall as a retreating front (MODEL.md 3.5, 3.2). Returns ``(emitted, touched, gone)``."""
+        wall as a retreating front (docs/model.md §3.5, §3.2). Returns ``(emitted, touched, gone)``."""
         m = state.model
         z = self.zone
         R, R_x, E = z.R_at(m, self.at, t, 0), z.down.slope(0), z.down.offset(0)
@@ -634,7 +634,7 @@ class ClosedWallBoundary(_FarBoundary):
             _, h, _, _, r = z.edge_state(m, 0, t)
             if state.policy.positive(r, "r", h):
                 raise UnsupportedRegimeError(
-                    law="closed wall (MODEL.md 3.5)", x=self.at,
+                    law="closed wall (docs/model.md §3.5)", x=self.at,
                     detail=f"a jump r- = {r} arrives while R_x = {R_x} < k theta_f: the step it reflects "
                            f"would leave the wall as a retreating front carrying a jump of h, which the "
                            f"laws do not cover")
@@ -656,7 +656,7 @@ class ClosedWallBoundary(_FarBoundary):
 
 
 class InflowSchedule:
-    """The pouring schedule r0(t): it owns the events at its breakpoints (MODEL.md 3.1, 3.3)."""
+    """The pouring schedule r0(t): it owns the events at its breakpoints (docs/model.md §3.1, §3.3)."""
 
     __slots__ = ("version", "doubt", "done")
 
@@ -707,7 +707,7 @@ class InflowSchedule:
         return Fired(None, touched=touched)
 
     def _stop(self, state, z, t, jump, touched):
-        """The pouring stops: the zone at the wall gets a tail at x = 0 (MODEL.md 3.3)."""
+        """The pouring stops: the zone at the wall gets a tail at x = 0 (docs/model.md §3.3)."""
         zero = state.model.zero
         wall = state.wall
         tail = Tail(Regime.A if jump else Regime.B, zero, t, zero, state.paths.track)
@@ -716,7 +716,7 @@ class InflowSchedule:
         return Fired(K.POURING_STOPPED, zero, None, touched + tail.settle(state, t), gone=(wall,))
 
     def birth(self, state, t):
-        """A zone is born at the wall: a regime-A front and the wall's first emission (MODEL.md 3.2, 3.1).
+        """A zone is born at the wall: a regime-A front and the wall's first emission (docs/model.md §3.2, §3.1).
 
         Returns ``(emitted, touched)``.
         """

@@ -1,6 +1,6 @@
 """The invariants of a run, asserted after any event (``Simulation(..., check=True)``).
 
-They are those of MODEL.md section 5 and the engine's own bookkeeping: zones ordered and inside the
+They are those of docs/model.md §5 and the engine's own bookkeeping: zones ordered and inside the
 domain, each edge's law on the zone's side, r >= 0, h never below the initial pile, no static
 slope above theta_f, h continuous but for the steps a closed wall reflects, the exact mass
 balance, and no live event in the past. In float mode each comparison allows the number policy's

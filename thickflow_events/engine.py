@@ -1,7 +1,7 @@
 """The event loop and the public API: ``Simulation``.
 
-There is no grid. Each rolling zone holds its two characteristic families (``family.py``, MODEL.md
-section 2), in whose coordinates every break is fixed. The boundaries of a zone, and the zone's
+There is no grid. Each rolling zone holds its two characteristic families (``family.py``, docs/model.md
+§2), in whose coordinates every break is fixed. The boundaries of a zone, and the zone's
 interior, are *owners* (``boundaries.py``, ``zone.py``): each computes its own certificate (the
 time and kind of its next event) and handles its own events with the laws of ``laws.py``.
 
@@ -335,7 +335,7 @@ class Simulation:
             if n > bound:
                 names = ", ".join(f"{k} ({c})" for k, c in kinds.most_common())
                 raise UnsupportedRegimeError(
-                    law="progress in time (MODEL.md 3.6)", time=t, x=x,
+                    law="progress in time (docs/model.md §3.6)", time=t, x=x,
                     detail=f"{n} events at one instant without time moving on; the kinds that "
                            f"alternate: {names}")
         self._instant = (at, n, kinds)
@@ -431,7 +431,7 @@ class Simulation:
         return laws.inflow_mass(self.model, self._state.inflow.integral(self.model.zero, t))
 
     def outflow(self):
-        """Mass that has left over an open edge so far (exact); 0 without one (MODEL.md 3.5)."""
+        """Mass that has left over an open edge so far (exact); 0 without one (docs/model.md §3.5)."""
         far = self._state.far
         return self.model.zero if far is None else far.outflow(self._state, self.time)
 
@@ -442,7 +442,7 @@ class Simulation:
 
     @property
     def cell_period(self):
-        """For a closed cell, the period ``L/v + L/v_u`` of the exact solution once one zone spans it (MODEL.md 3.5)."""
+        """For a closed cell, the period ``L/v + L/v_u`` of the exact solution once one zone spans it (docs/model.md §3.5)."""
         far = self._state.far
         return None if far is None else far.cell_period(self.model)
 

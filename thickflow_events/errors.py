@@ -1,7 +1,7 @@
 """Exceptions raised by thickflow_events.
 
 `UnsupportedRegimeError` is raised when the state of a simulation reaches a configuration that the
-laws of MODEL.md section 3 do not cover (MODEL.md section 3.6). It names the time, the place and the
+laws of docs/model.md §3 do not cover (docs/model.md §3.6). It names the time, the place and the
 law, so that a user can see exactly where the model stops.
 """
 
@@ -14,11 +14,11 @@ class UnsupportedRegimeError(RuntimeError):
     """The laws do not cover this state; nothing is guessed.
 
     Attributes: ``time`` and ``x`` (where it happened; ``None`` if not yet known), ``law`` (the law
-    or MODEL.md section that failed) and ``detail`` (what was found).
+    or docs/model.md section that failed) and ``detail`` (what was found).
 
-    >>> e = UnsupportedRegimeError(law="front, regime B (MODEL.md 3.2)", detail="R_x = 0", time=2, x=-1)
+    >>> e = UnsupportedRegimeError(law="front, regime B (docs/model.md §3.2)", detail="R_x = 0", time=2, x=-1)
     >>> print(e)
-    front, regime B (MODEL.md 3.2) does not cover this state at t = 2, x = -1: R_x = 0
+    front, regime B (docs/model.md §3.2) does not cover this state at t = 2, x = -1: R_x = 0
     """
 
     def __init__(self, *, law: str, detail: str, time=None, x=None):

@@ -54,7 +54,7 @@ _RANK = {kind: i for i, kind in enumerate(EventKind)}
 
 
 class Regime(str, enum.Enum):
-    """The regime of a front or a tail (MODEL.md 3.2, 3.3).
+    """The regime of a front or a tail (docs/model.md §3.2, §3.3).
 
     ``A``: r jumps between r- > 0 and 0 at the boundary; ``B``: r falls continuously to 0 there;
     ``RETREAT``: a regime-B front whose zone dies from its lower end, climbing uphill. The values

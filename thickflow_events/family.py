@@ -3,7 +3,7 @@
 This is bookkeeping only; the physics that moves a family is in ``laws.py`` and the owners that
 drive it are in ``boundaries.py`` and ``zone.py``.
 
-A family of characteristics (MODEL.md section 2) is stored as a piecewise-linear invariant of its
+A family of characteristics (docs/model.md §2) is stored as a piecewise-linear invariant of its
 own characteristic coordinate ``q = x - speed * t``: ``w(q)`` for the uphill family (speed +v_u),
 ``u(q)`` for the downhill family (speed -v). Segments and breaks are kept in ascending q, which is
 ascending x, so index 0 is the zone's lower end (the front) and index -1 its upper end (the wall or

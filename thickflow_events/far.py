@@ -2,7 +2,7 @@
 
 ``Simulation(model, r0=..., far=OpenEdge(at=-L))`` puts the pile on a table that ends at -L:
 grains roll off the edge and the static height there stays fixed. ``far=ClosedWall(at=-L)`` closes
-the domain: nothing passes x = -L (a Hele-Shaw cell). The laws are in ``laws.py`` (MODEL.md 3.5).
+the domain: nothing passes x = -L (a Hele-Shaw cell). The laws are in ``laws.py`` (docs/model.md §3.5).
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 """The physics: every characteristic relation and boundary law, as pure functions.
 
-This module is the only place where the physics of MODEL.md is written. The engine calls these
+This module is the only place where the physics of docs/model.md is written. The engine calls these
 functions and never writes a formula of its own; ``thickflow_events.analytic`` (the paper's closed
 forms) is never used here.
 
-Conventions (MODEL.md sections 1-2): the domain is x <= 0, grains roll toward -x at speed v, and
+Conventions (docs/model.md §1-§2): the domain is x <= 0, grains roll toward -x at speed v, and
 
     r_t - v r_x = v_u (h_x - theta_f),    h_t = -v_u (h_x - theta_f)      where r > 0.
 
@@ -79,7 +79,7 @@ __all__ = [
 # --- Section 2: the two families -------------------------------------------------------------
 
 def coefficients(v, v_u, theta_f):
-    """Return ``(k, c)`` with ``k = v_u / (v + v_u)`` and ``c = v k theta_f`` (MODEL.md 2).
+    """Return ``(k, c)`` with ``k = v_u / (v + v_u)`` and ``c = v k theta_f`` (docs/model.md §2).
 
     >>> from fractions import Fraction
     >>> coefficients(Fraction(3, 10), 1, Fraction(1, 2))
@@ -93,44 +93,44 @@ def derived_constants(v, v_u, theta_f) -> dict:
     """The constant combinations the laws use, computed once per model.
 
     ``k``, ``c``, ``k_theta = k theta_f`` (the slope R_x that separates advance from retreat),
-    ``vu_theta = v_u theta_f`` and ``wall_gain = k v_u / v`` (MODEL.md 2, 3.1, 3.2).
+    ``vu_theta = v_u theta_f`` and ``wall_gain = k v_u / v`` (docs/model.md §2, §3.1, §3.2).
     """
     k, c = coefficients(v, v_u, theta_f)
     return {"k": k, "c": c, "k_theta": k * theta_f, "vu_theta": v_u * theta_f, "wall_gain": k * v_u / v}
 
 
 def uphill_speed(model):
-    """Speed of the uphill characteristics and of every break of h: ``+v_u`` (MODEL.md 2)."""
+    """Speed of the uphill characteristics and of every break of h: ``+v_u`` (docs/model.md §2)."""
     return model.v_u
 
 
 def downhill_speed(model):
-    """Speed of the downhill characteristics and of a break of r alone: ``-v`` (MODEL.md 2)."""
+    """Speed of the downhill characteristics and of a break of r alone: ``-v`` (docs/model.md §2)."""
     return -model.v
 
 
 def uphill_invariant(model, h, t):
-    """The value ``w = h - v_u theta_f t`` carried unchanged along an uphill line (MODEL.md 2)."""
+    """The value ``w = h - v_u theta_f t`` carried unchanged along an uphill line (docs/model.md §2)."""
     return h - model.v_u * model.theta_f * t
 
 
 def downhill_invariant(model, r, h, t):
-    """The value ``u = r + k h + c t`` carried unchanged along a downhill line (MODEL.md 2)."""
+    """The value ``u = r + k h + c t`` carried unchanged along a downhill line (docs/model.md §2)."""
     return r + model.k * h + model.c * t
 
 
 def height_from_invariant(model, w, t):
-    """Static height from the uphill invariant: ``h = w + v_u theta_f t`` (MODEL.md 2)."""
+    """Static height from the uphill invariant: ``h = w + v_u theta_f t`` (docs/model.md §2)."""
     return w + model.v_u * model.theta_f * t
 
 
 def downhill_value(model, u, t):
-    """``R = r + k h`` from the downhill invariant: ``R = u - c t`` (MODEL.md 2)."""
+    """``R = r + k h`` from the downhill invariant: ``R = u - c t`` (docs/model.md §2)."""
     return u - model.c * t
 
 
 def rolling_thickness(model, R, h):
-    """``r = R - k h``; being linear, it also turns slopes ``(R_x, h_x)`` into ``r_x`` (MODEL.md 2)."""
+    """``r = R - k h``; being linear, it also turns slopes ``(R_x, h_x)`` into ``r_x`` (docs/model.md §2)."""
     return R - model.k * h
 
 
@@ -142,7 +142,7 @@ def rolling_from_invariants(model, u, h, t):
 # --- Section 3.1: the inflow wall at x = 0 ------------------------------------------------------
 
 def wall_emitted_slope(model, h_x, dr0_dt):
-    """Downhill slope the inflow wall emits (MODEL.md 3.1).
+    """Downhill slope the inflow wall emits (docs/model.md §3.1).
 
     ``R_x = k theta_f + (k v_u / v)(theta_f - h_x) + r0'(t) / v``, where h_x is the uphill slope
     arriving at the wall. It follows from r(0, t) = r0(t) and the downhill law R_t - v R_x = -c.
@@ -152,24 +152,24 @@ def wall_emitted_slope(model, h_x, dr0_dt):
 
 
 def wall_invariant(model, r0, h_wall, t):
-    """Downhill invariant the wall emits: u = r0(t) + k h(0, t) + c t (MODEL.md 3.1)."""
+    """Downhill invariant the wall emits: u = r0(t) + k h(0, t) + c t (docs/model.md §3.1)."""
     return downhill_invariant(model, r0, h_wall, t)
 
 
 # --- Section 3.2: the front, with a static profile g ahead (slope g' <= theta_f) ----------------
 
 def front_regime_A_speed(model):
-    """A front in regime A (r jumps from r- > 0 to 0) moves at ``s = -v`` (MODEL.md 3.2)."""
+    """A front in regime A (r jumps from r- > 0 to 0) moves at ``s = -v`` (docs/model.md §3.2)."""
     return -model.v
 
 
 def front_regime_A_rate(model, g_slope):
-    """Rate of the jump r- behind a regime-A front: ``d r-/dt = -v k (theta_f - g')`` (MODEL.md 3.2)."""
+    """Rate of the jump r- behind a regime-A front: ``d r-/dt = -v k (theta_f - g')`` (docs/model.md §3.2)."""
     return -model.c + model.v * model.k * g_slope
 
 
 def front_regime_B_speed(model, R_x, g_slope):
-    """Speed of an advancing regime-B front: ``s = v (k theta_f - R_x) / (R_x - k g')`` (MODEL.md 3.2).
+    """Speed of an advancing regime-B front: ``s = v (k theta_f - R_x) / (R_x - k g')`` (docs/model.md §3.2).
 
     Right after the A -> B switch of the paper's problem, ``R_x = k theta_f (1 + k)`` on a flat
     floor and the front moves at ``-v v_u / (v + 2 v_u)``:
@@ -188,7 +188,7 @@ def front_regime_B_speed(model, R_x, g_slope):
 
 
 def front_emitted_slope(model, s, g_slope):
-    """Uphill slope an advancing front emits: ``h_x = (v_u theta_f - s g') / (v_u - s)`` (MODEL.md 3.2).
+    """Uphill slope an advancing front emits: ``h_x = (v_u theta_f - s g') / (v_u - s)`` (docs/model.md §3.2).
 
     It follows from h being continuous at the front, for both advancing regimes. This is
     ``front_emitted_deficit`` (the form the engine uses) written in slopes.
@@ -197,13 +197,13 @@ def front_emitted_slope(model, s, g_slope):
 
 
 def front_retreat_speed(model, deficit, r_x):
-    """Speed of a retreating regime-B front: ``s = -v + v_u (theta_f - h_x) / r_x`` (MODEL.md 3.2, derived).
+    """Speed of a retreating regime-B front: ``s = -v + v_u (theta_f - h_x) / r_x`` (docs/model.md §3.2, derived).
 
     ``deficit = theta_f - h_x`` and ``r_x`` are the zone's just uphill of the front. The zone dies
     from its lower end; the law needs ``r_x > 0`` and gives ``s >= v_u`` (``= v_u`` exactly when
     ``R_x = k theta_f``).
     """
-    law = "retreating front, regime B (MODEL.md 3.2)"
+    law = "retreating front, regime B (docs/model.md §3.2)"
     if not r_x > 0:
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} <= 0 just uphill of the front")
     s = -model.v + model.v_u * deficit / r_x
@@ -215,7 +215,7 @@ def front_retreat_speed(model, deficit, r_x):
 
 
 def frozen_slope(model, h_x, s):
-    """Slope of the surface a boundary moving at s leaves static: ``h_x + h_t / s`` (MODEL.md 3.2, 3.3).
+    """Slope of the surface a boundary moving at s leaves static: ``h_x + h_t / s`` (docs/model.md §3.2, §3.3).
 
     ``h_t = -v_u (h_x - theta_f)`` is the zone's deposition rate at the boundary.
     """
@@ -223,22 +223,22 @@ def frozen_slope(model, h_x, s):
 
 
 def tail_regime_A_speed(model):
-    """A tail in regime A (r jumps from r- > 0 below to 0 above) moves at ``s = -v`` (MODEL.md 3.3)."""
+    """A tail in regime A (r jumps from r- > 0 below to 0 above) moves at ``s = -v`` (docs/model.md §3.3)."""
     return -model.v
 
 
 def tail_regime_A_rate(model, deficit):
-    """Rate of the jump below a regime-A tail: ``d r-/dt = -v_u (theta_f - h_x)`` (MODEL.md 3.3)."""
+    """Rate of the jump below a regime-A tail: ``d r-/dt = -v_u (theta_f - h_x)`` (docs/model.md §3.3)."""
     return -model.v_u * deficit
 
 
 def tail_regime_B_speed(model, deficit, r_x):
-    """Speed of a regime-B tail: ``s = -v + v_u (theta_f - h_x) / r_x`` with ``r_x < 0`` (MODEL.md 3.3).
+    """Speed of a regime-B tail: ``s = -v + v_u (theta_f - h_x) / r_x`` with ``r_x < 0`` (docs/model.md §3.3).
 
     ``deficit = theta_f - h_x``. The result is below -v (the tail outruns the grains) while
     h_x < theta_f.
     """
-    law = "tail, regime B (MODEL.md 3.3)"
+    law = "tail, regime B (docs/model.md §3.3)"
     if not r_x < 0:
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} >= 0 just below the tail")
     s = -model.v + model.v_u * deficit / r_x
@@ -250,12 +250,12 @@ def tail_regime_B_speed(model, deficit, r_x):
 
 
 def rolling_rate_on_downhill(model, deficit):
-    """Along a downhill line, ``dr/dt = v_u (h_x - theta_f) = -v_u deficit`` (MODEL.md 2)."""
+    """Along a downhill line, ``dr/dt = v_u (h_x - theta_f) = -v_u deficit`` (docs/model.md §2)."""
     return -model.v_u * deficit
 
 
 def rolling_rate_on_uphill(model, excess):
-    """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f) = (v + v_u) excess`` (MODEL.md 2)."""
+    """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f) = (v + v_u) excess`` (docs/model.md §2)."""
     return (model.v + model.v_u) * excess
 
 
@@ -265,12 +265,12 @@ def rolling_rate_on_uphill(model, excess):
 # exact arithmetic).
 
 def front_emitted_deficit(model, s, g_slope):
-    """``theta_f - h_x`` for the slope an advancing front emits: ``-s (theta_f - g') / (v_u - s)`` (MODEL.md 3.2)."""
+    """``theta_f - h_x`` for the slope an advancing front emits: ``-s (theta_f - g') / (v_u - s)`` (docs/model.md §3.2)."""
     return -s * (model.theta_f - g_slope) / (model.v_u - s)
 
 
 def wall_emitted_excess(model, deficit, dr0_dt):
-    """``R_x - k theta_f`` at the wall, from the arriving ``theta_f - h_x``: ``(k v_u / v) deficit + r0'/v`` (MODEL.md 3.1)."""
+    """``R_x - k theta_f`` at the wall, from the arriving ``theta_f - h_x``: ``(k v_u / v) deficit + r0'/v`` (docs/model.md §3.1)."""
     E = model.wall_gain * deficit
     return E + dr0_dt / model.v if dr0_dt else E
 
@@ -317,12 +317,12 @@ def slope_from_excess(model, excess):
 
 
 def front_regime_B_speed_from_excess(model, excess, g_slope):
-    """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (MODEL.md 3.2).
+    """Advancing regime-B speed from ``E = R_x - k theta_f > 0``: ``s = -v E / (E + k (theta_f - g'))`` (docs/model.md §3.2).
 
     The same law as ``front_regime_B_speed``, written in the excess E, which keeps its precision in
     floats however small it is. The speed lies in (-v, 0), or is exactly -v over a critical slope.
     """
-    law = "advancing front, regime B (MODEL.md 3.2)"
+    law = "advancing front, regime B (docs/model.md §3.2)"
     v = model.v
     if not excess > 0:
         raise UnsupportedRegimeError(law=law, detail=f"R_x - k theta_f = {excess} <= 0")
@@ -337,19 +337,19 @@ def front_regime_B_speed_from_excess(model, excess, g_slope):
 # --- Section 3.5: the far boundary at x = -L ----------------------------------------------------
 
 def edge_flux(model, r):
-    """The flux of grains over an open edge: ``v r`` (MODEL.md 3.5)."""
+    """The flux of grains over an open edge: ``v r`` (docs/model.md §3.5)."""
     return model.v * r
 
 
 def closed_wall_height(model, R):
-    """At a closed wall r = 0, so ``h = R / k`` there (MODEL.md 3.5)."""
+    """At a closed wall r = 0, so ``h = R / k`` there (docs/model.md §3.5)."""
     return R / model.k
 
 
-# --- Regime transitions (MODEL.md 3.2, 3.3) -------------------------------------------------------
+# --- Regime transitions (docs/model.md §3.2, §3.3) -------------------------------------------------------
 
 def front_regime(model, regime, r_minus, excess, r_slack):
-    """The regime of a front once what arrived has been absorbed (MODEL.md 3.2).
+    """The regime of a front once what arrived has been absorbed (docs/model.md §3.2).
 
     ``r_minus`` is r just uphill of the front, ``excess = R_x - k theta_f`` of the arriving
     downhill slope and ``r_slack`` the rounding allowance of r (0 in exact mode). A regime-B or
@@ -361,18 +361,18 @@ def front_regime(model, regime, r_minus, excess, r_slack):
         if r_minus > r_slack:
             return Regime.A
         if r_minus < -r_slack:
-            raise UnsupportedRegimeError(law="front (MODEL.md 3.2)", detail=f"r = {r_minus} < 0 arrived at the front")
+            raise UnsupportedRegimeError(law="front (docs/model.md §3.2)", detail=f"r = {r_minus} < 0 arrived at the front")
         return Regime.B if front_advances(model, excess) else Regime.RETREAT
     return Regime.A
 
 
 def front_advances(model, excess) -> bool:
-    """A continuous front advances when the arriving ``R_x - k theta_f > 0`` (beyond rounding) (MODEL.md 3.2)."""
+    """A continuous front advances when the arriving ``R_x - k theta_f > 0`` (beyond rounding) (docs/model.md §3.2)."""
     return excess > model.policy.threshold(model.k_theta)
 
 
 def front_speed(model, regime, deficit, excess, g_slope):
-    """A front's speed in its regime (MODEL.md 3.2): -v in A, the regime-B law, or the retreat law.
+    """A front's speed in its regime (docs/model.md §3.2): -v in A, the regime-B law, or the retreat law.
 
     ``deficit = theta_f - h_x`` and ``excess = R_x - k theta_f`` are the zone's just uphill of the
     front, ``g_slope`` the static slope ahead of it.
@@ -385,12 +385,12 @@ def front_speed(model, regime, deficit, excess, g_slope):
 
 
 def rolling_slope(model, deficit, excess):
-    """``r_x = R_x - k h_x = (R_x - k theta_f) + k (theta_f - h_x)``, in the deficit form (MODEL.md 2)."""
+    """``r_x = R_x - k h_x = (R_x - k theta_f) + k (theta_f - h_x)``, in the deficit form (docs/model.md §2)."""
     return excess + model.k * deficit
 
 
 def tail_regime(regime, r_minus, r_slack):
-    """The regime of a tail once what arrived has been absorbed (MODEL.md 3.3).
+    """The regime of a tail once what arrived has been absorbed (docs/model.md §3.3).
 
     A regime-B tail that overtook a jump (r- > 0 below it) turns to A; a regime-A tail whose jump
     is gone (r- <= 0) turns to B.
@@ -403,47 +403,47 @@ def tail_regime(regime, r_minus, r_slack):
 
 
 def tail_speed(model, regime, deficit, excess):
-    """A tail's speed in its regime (MODEL.md 3.3): -v in A, the regime-B law otherwise."""
+    """A tail's speed in its regime (docs/model.md §3.3): -v in A, the regime-B law otherwise."""
     if regime is Regime.A:
         return tail_regime_A_speed(model)
     return tail_regime_B_speed(model, deficit, rolling_slope(model, deficit, excess))
 
 
 def rolling_jump_across_step(model, h_jump):
-    """The jump of r carried by a jump [h] of the uphill family at fixed R: ``[r] = -k [h]`` (MODEL.md 2)."""
+    """The jump of r carried by a jump [h] of the uphill family at fixed R: ``[r] = -k [h]`` (docs/model.md §2)."""
     return -model.k * h_jump
 
 
 def open_edge_is_steady(model, deficit, excess, inflow_slope) -> bool:
     """The open-edge pile is in its steady state when the whole zone carries the uphill slope
     theta_f (no deficit) and the downhill slope the wall emits for it under a constant inflow
-    (no excess) (MODEL.md 3.5)."""
+    (no excess) (docs/model.md §3.5)."""
     return inflow_slope == 0 and deficit == open_edge_emitted_deficit(model) and excess == wall_emitted_excess(
         model, deficit, inflow_slope)
 
 
 def open_edge_emitted_deficit(model):
-    """The open edge emits h_x = theta_f exactly: no deficit (MODEL.md 3.5)."""
+    """The open edge emits h_x = theta_f exactly: no deficit (docs/model.md §3.5)."""
     return model.zero
 
 
 def closed_wall_emitted_deficit(model, excess):
-    """``theta_f - h_x`` of the slope a closed wall emits: ``v (R_x - k theta_f) / (k v_u)`` (MODEL.md 3.5)."""
+    """``theta_f - h_x`` of the slope a closed wall emits: ``v (R_x - k theta_f) / (k v_u)`` (docs/model.md §3.5)."""
     return model.v * excess / (model.k * model.v_u)
 
 
 def closed_wall_holds(model, excess) -> bool:
-    """The closed-wall law holds while ``R_x - k theta_f >= 0`` (within rounding) (MODEL.md 3.5)."""
+    """The closed-wall law holds while ``R_x - k theta_f >= 0`` (within rounding) (docs/model.md §3.5)."""
     return excess >= -model.policy.threshold(model.k_theta)
 
 
 def cell_period(model, L):
-    """The period of a closed cell of length L once one zone spans it: ``P = L/v + L/v_u`` (MODEL.md 3.5)."""
+    """The period of a closed cell of length L once one zone spans it: ``P = L/v + L/v_u`` (docs/model.md §3.5)."""
     return L / model.v + L / model.v_u
 
 
 def inflow_mass(model, r0_integral):
-    """The mass fed through the wall: v times the integral of r0 (MODEL.md 1)."""
+    """The mass fed through the wall: v times the integral of r0 (docs/model.md §1)."""
     return model.v * r0_integral
 
 
@@ -453,12 +453,12 @@ def rolling_magnitude(model, h, t):
 
 
 def layer_width(model, r0):
-    """The layer width ``lambda = (v + v_u) r0 / (v_u theta_f)`` (MODEL.md 4): the problem's length scale."""
+    """The layer width ``lambda = (v + v_u) r0 / (v_u theta_f)`` (docs/model.md §4): the problem's length scale."""
     return (model.v + model.v_u) * r0 / (model.v_u * model.theta_f)
 
 
 def first_event_time(model, r0):
-    """``t_1 = (v + v_u) r0 / (v v_u theta_f)`` (MODEL.md 4): the problem's time scale."""
+    """``t_1 = (v + v_u) r0 / (v v_u theta_f)`` (docs/model.md §4): the problem's time scale."""
     return layer_width(model, r0) / model.v
 
 

@@ -1,7 +1,7 @@
 """The model's parameters: ``ThickFlow(v, v_u, theta_f)``.
 
 A ``ThickFlow`` is an immutable value. It fixes the run's number type once (see
-``thickflow_events.numbers``) and carries the derived constants of MODEL.md section 2,
+``thickflow_events.numbers``) and carries the derived constants of docs/model.md §2,
 ``k = v_u / (v + v_u)`` and ``c = v k theta_f``, computed by ``thickflow_events.laws``.
 """
 
@@ -15,7 +15,7 @@ __all__ = ["ThickFlow"]
 
 
 class ThickFlow:
-    """Parameters of the thick-flow equations (MODEL.md section 1).
+    """Parameters of the thick-flow equations (docs/model.md §1).
 
     ``v``: speed of the rolling grains (downhill); ``v_u``: speed of the uphill characteristics;
     ``theta_f``: the repose slope. All must be positive. ints and Fractions give an exact model,

@@ -190,7 +190,7 @@ class FloatPolicy:
         if when < now:
             if now - when > self.slack("t", now) + doubt:
                 raise UnsupportedRegimeError(
-                    law="float number policy (MODEL.md 3.6)",
+                    law="float number policy (docs/model.md §3.6)",
                     detail=f"an event falls at {when}, before the current time {now}: rounding has "
                            f"let the state drift past it; run this scenario in exact arithmetic")
             return now

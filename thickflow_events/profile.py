@@ -1,6 +1,6 @@
 """The exact profiles r(x) and h(x) rebuilt from the state, and the mass they hold.
 
-Inside a zone, h comes from the uphill family and r = R - k h from both (MODEL.md 2); between
+Inside a zone, h comes from the uphill family and r = R - k h from both (docs/model.md §2); between
 zones and below the lowest one the pile is static: the ground, with the trails that tails and
 retreating fronts have laid but not yet written.
 

@@ -71,7 +71,7 @@ class RunState:
     # --- zones ---------------------------------------------------------------------------------
 
     def new_families(self):
-        """An empty uphill family and an empty downhill family (MODEL.md 2)."""
+        """An empty uphill family and an empty downhill family (docs/model.md §2)."""
         m, ended = self.model, self.paths.ended_breaks
         return (Family("uphill", laws.uphill_speed(m), ended),
                 Family("downhill", laws.downhill_speed(m), ended))

@@ -1,6 +1,6 @@
 """The pile's internal layers: isochrones of the static profile.
 
-Grains that come to rest stay where they are (h never decreases, MODEL.md section 5), so the static
+Grains that come to rest stay where they are (h never decreases, docs/model.md §5), so the static
 profile ``h(., t_k)`` of an earlier time ``t_k`` is buried inside every later pile: it is an
 *isochrone*, the surface of the pile as it stood at ``t_k``. The grains between the isochrones of
 ``t_{k-1}`` and ``t_k`` were deposited in that span. In the paper's problem the isochrones of the

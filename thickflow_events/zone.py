@@ -3,10 +3,10 @@
 A zone is an interval where grains roll (r > 0). Its lower edge is a front or a far boundary, its
 upper edge the inflow wall or a tail (``boundaries.py``). Its state inside is held by two
 families of characteristics (``family.py``): the uphill invariant w with ``h = w + v_u theta_f t``
-and the downhill invariant u with ``R = r + k h = u - c t`` (MODEL.md 2).
+and the downhill invariant u with ``R = r + k h = u - c t`` (docs/model.md §2).
 
-The zone owns two certificates of its interior: *freezing* (its two edges meet, MODEL.md 3.3) and
-*detachment* (r reaches 0 at a break inside it, MODEL.md 3.4). It fires them itself.
+The zone owns two certificates of its interior: *freezing* (its two edges meet, docs/model.md §3.3) and
+*detachment* (r reaches 0 at a break inside it, docs/model.md §3.4). It fires them itself.
 
 >>> from fractions import Fraction
 >>> import thickflow_events as tfe
@@ -112,7 +112,7 @@ class Zone:
         """The first time r reaches 0 at a break inside the zone, following every crossing exactly.
 
         Between crossings r at a break changes linearly: at a downhill break at
-        ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (MODEL.md 2).
+        ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (docs/model.md §2).
         A zero reached only when the break meets an edge of the zone does not count.
         Returns ``(time, x, doubt)`` or None (doubt: the rounding of that time); x is ``("step", x)`` when a crossing of a step of h drops r
         below 0 at once. Runtime complexity: O(n_u n_d).
@@ -224,19 +224,19 @@ class Zone:
         return self.lower.fire(state, kind, t)          # a certificate its lower edge added
 
     def _detach(self, state, t):
-        """r reached 0 inside the zone: split it into a zone with a tail and one with a front (MODEL.md 3.4)."""
+        """r reached 0 inside the zone: split it into a zone with a tail and one with a front (docs/model.md §3.4)."""
         m = state.model
         pol = state.policy
         x = self.split_at
         if isinstance(x, tuple):
             raise UnsupportedRegimeError(
-                law="detachment (MODEL.md 3.4, 3.5)", x=x[1],
+                law="detachment (docs/model.md §3.4, §3.5)", x=x[1],
                 detail="a break crosses a step of h reflected by the closed wall and r would drop below "
                        "0 at once; the laws cover a zero of r that is reached continuously")
         qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
         if self._step_at(pol, qu):
             raise UnsupportedRegimeError(
-                law="detachment (MODEL.md 3.4, 3.5)", x=x,
+                law="detachment (docs/model.md §3.4, §3.5)", x=x,
                 detail="r reaches 0 on a step of h reflected by the closed wall: the zone above would start "
                        "with a front on the step, which the laws do not cover")
         upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
@@ -257,7 +257,7 @@ class Zone:
         return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower])
 
     def _freeze(self, state, t):
-        """The edges of the zone met: it vanishes, and everything it covered is static (MODEL.md 3.3)."""
+        """The edges of the zone met: it vanishes, and everything it covered is static (docs/model.md §3.3)."""
         m = state.model
         x = state.snap(self.lower.x(t))
         self.upper.refuse_freezing(state, t)
