@@ -19,7 +19,7 @@ MODEL = ROOT / "docs" / "model.md"
 NUM = r"\d+(?:\.\d+)?"
 SIGN = "\u00a7"
 #: ``docs/model.md`` optionally followed by a list of sections: ``§3.2``, ``§3.4, §3.5``, ``§1-§2``.
-REFERENCE = re.compile(r"docs/model\.md((?: " + SIGN + NUM + r")(?:(?:, ?|-)" + SIGN + "?" + NUM + r")*)?")
+REFERENCE = re.compile(r"docs/model\.md((?:\s+" + SIGN + NUM + r")(?:(?:, ?|-)" + SIGN + "?" + NUM + r")*)?")
 #: A bare ``§3.2`` inside docs/model.md itself.
 INTERNAL = re.compile(SIGN + "(" + NUM + ")")
 #: The name of the physics document before it was shipped with the project (written in two parts
@@ -150,6 +150,7 @@ def test_a_made_up_reference_is_detected(known):
     assert dangling("docs/model.md " + SIGN + "3.2, " + SIGN + "3.9)", known) == ["3.9"]
     assert dangling("docs/model.md " + SIGN + "1-" + SIGN + "8", known) == ["8"]
     assert dangling("law=\"front (docs/model.md " + SIGN + "3.2)\"", known) == []
+    assert dangling("docs/model.md\n" + SIGN + "7.1", known) == ["7.1"]     # across a line break
     assert cited("docs/model.md") == [None]
 
 
