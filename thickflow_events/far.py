@@ -15,12 +15,36 @@ __all__ = ["OpenEdge", "ClosedWall"]
 
 @dataclass(frozen=True)
 class OpenEdge:
-    """An open edge at ``at`` (< 0): grains fall off, the static height there stays ``height``.
+    """An open edge at ``x = at``: the end of a finite table (docs/model.md §3.5).
 
-    ``height=None`` takes the height of the initial pile at the edge.
+    Grains that reach the edge fall off, the static height there stays fixed, the edge emits the
+    uphill slope theta_f, and a front that reaches it is gone. Pass it as
+    ``Simulation(model, ..., far=OpenEdge(at=-L))``; ``sim.outflow()`` is then the exact mass
+    spilled and the pile reaches its steady state at an exact time.
 
+    Parameters
+    ----------
+    at : int, Fraction or float
+        The place of the edge, ``-L < 0``; the pile must start at or right of it.
+    height : number or None, optional
+        The static height kept at the edge; ``None`` (the default) takes the initial pile's
+        height there.
+
+    Raises
+    ------
+    ValueError
+        When the simulation is built: ``at`` is not below 0, or the pile extends beyond it.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> import thickflow_events as tfe
     >>> OpenEdge(at=-10)
     OpenEdge(at=-10, height=None)
+    >>> sim = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), r0=1, far=OpenEdge(at=-10))
+    >>> last = list(sim.events())[-1]
+    >>> last.kind.value, last.time, sim.outflow_rate()
+    ('steady_state', Fraction(2086, 15), Fraction(3, 10))
     """
 
     at: Any
@@ -29,10 +53,31 @@ class OpenEdge:
 
 @dataclass(frozen=True)
 class ClosedWall:
-    """A closed wall at ``at`` (< 0): no flux passes, r = 0 there.
+    """A closed wall at ``x = at``: the far end of a closed cell (docs/model.md §3.5).
 
+    No grains pass it: ``r = 0`` there. The wall reflects the downhill slope linearly, and a
+    downhill jump of r comes back as a step in h. Once one zone spans the cell the solution is
+    periodic with period ``L/v + L/v_u`` (``sim.cell_period``), h rising by ``v r0 P / L`` per
+    period.
+
+    Parameters
+    ----------
+    at : int, Fraction or float
+        The place of the wall, ``-L < 0``; the pile must start at or right of it.
+
+    Raises
+    ------
+    ValueError
+        When the simulation is built: ``at`` is not below 0, or the pile extends beyond it.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> import thickflow_events as tfe
     >>> ClosedWall(at=-5)
     ClosedWall(at=-5)
+    >>> tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), r0=1, far=ClosedWall(at=-2)).cell_period
+    Fraction(26, 3)
     """
 
     at: Any

@@ -15,18 +15,61 @@ __all__ = ["ThickFlow"]
 
 
 class ThickFlow:
-    """Parameters of the thick-flow equations (docs/model.md §1).
+    """Parameters of the thick-flow equations (docs/model.md §1); an immutable value.
 
-    ``v``: speed of the rolling grains (downhill); ``v_u``: speed of the uphill characteristics;
-    ``theta_f``: the repose slope. All must be positive. ints and Fractions give an exact model,
-    floats a float model; ``exact=True`` or ``exact=False`` forces the choice. ``backend='gmpy2'``
-    (extra ``fast``) does the exact arithmetic with ``gmpy2.mpq``: the same rationals, several times
-    faster; the values it gives are then ``mpq``, equal to (and hashing like) the Fractions.
+    The model fixes the number type of every run made with it, and carries the constants the laws
+    use: ``k = v_u / (v + v_u)``, ``c = v k theta_f`` (docs/model.md §2) and the number policy
+    ``policy`` (docs/model.md §3.6).
 
+    Parameters
+    ----------
+    v : int, Fraction or float
+        Speed of the rolling grains, downhill (> 0).
+    v_u : int, Fraction or float
+        Speed of the uphill characteristics, at which a disturbance of the static surface climbs
+        (> 0).
+    theta_f : int, Fraction or float
+        The repose slope (> 0).
+    exact : bool or None, optional
+        ``None`` (the default) decides from the inputs: ints and Fractions give an exact model,
+        any float a float model. ``True`` forces exact mode (a float is then refused), ``False``
+        float mode.
+    backend : {"fractions", "gmpy2"}, optional
+        The rational type of exact mode. ``"gmpy2"`` (extra ``fast``) computes with
+        ``gmpy2.mpq``: the same rationals, several times faster, equal to (and hashing like) the
+        Fractions.
+
+    Attributes
+    ----------
+    v, v_u, theta_f : number
+        The parameters, in the model's number type.
+    k, c : number
+        ``v_u / (v + v_u)`` and ``v k theta_f``.
+    exact : bool
+        True when every number of a run is a rational.
+    policy : ExactPolicy or FloatPolicy
+        The number policy: no tolerance in exact mode, every float allowance in float mode.
+
+    Raises
+    ------
+    ValueError
+        A parameter is zero, negative, NaN or infinite (the message names it and its value).
+    TypeError
+        A parameter is not a number, a Fraction is mixed with a float, ``exact=True`` meets a
+        float, or ``exact`` is not True, False or None.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> m = ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2))
     >>> m.exact, m.k, m.c
     (True, Fraction(10, 13), Fraction(3, 26))
+    >>> ThickFlow(0.3, 1.0, 0.5).exact
+    False
+    >>> ThickFlow(Fraction(3, 10), 1, 0.5)
+    Traceback (most recent call last):
+    ...
+    TypeError: ...
     """
 
     __slots__ = ("v", "v_u", "theta_f", "mode", "backend", "rational", "k", "c", "k_theta", "vu_theta",
@@ -55,11 +98,45 @@ class ThickFlow:
 
     @property
     def exact(self) -> bool:
-        """True when every number of a run with this model is a Fraction."""
+        """True when every number of a run with this model is a rational (a Fraction, or an ``mpq``).
+
+        Examples
+        --------
+        >>> ThickFlow(1, 1, 1).exact, ThickFlow(1.0, 1, 1).exact
+        (True, False)
+        """
         return self.mode == EXACT
 
     def number(self, value, name: str):
-        """Bring a user value into this model's number type (a float in exact mode raises TypeError)."""
+        """Bring a user value into this model's number type.
+
+        Parameters
+        ----------
+        value : int, Fraction or float
+            The value to convert.
+        name : str
+            Its name, for the error message.
+
+        Returns
+        -------
+        number
+            ``value`` as a Fraction (exact mode) or a float (float mode).
+
+        Raises
+        ------
+        TypeError
+            A float in exact mode (the message gives the fix), or not a number.
+
+        Examples
+        --------
+        >>> from fractions import Fraction
+        >>> ThickFlow(1, 1, 1).number(3, "t")
+        Fraction(3, 1)
+        >>> ThickFlow(1, 1, 1).number(2.5, "t")
+        Traceback (most recent call last):
+        ...
+        TypeError: t is a float (2.5) in an exact run; pass Fraction('2.5') instead
+        """
         return to_mode(value, self.mode, name, self.rational)
 
     def __eq__(self, other):

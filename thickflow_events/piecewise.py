@@ -1,41 +1,35 @@
 """Exact piecewise-linear functions of one real variable, with jumps.
 
-:class:`PiecewiseLinear` is an immutable value type used throughout
-``thickflow_events`` to represent profiles such as the height of the
-standing layer or of the rolling layer.
+`PiecewiseLinear` is an immutable value type used throughout ``thickflow_events`` to represent
+profiles such as the height of the static pile or the thickness of the rolling layer.
 
-Conventions
------------
-* **Breakpoints.**  A function is given by points ``(x, y)`` or
-  ``(x, y_left, y_right)`` with ``x`` strictly ascending.  Between two
-  consecutive breakpoints the function is linear, joining the right value of
-  the first to the left value of the second.  Left of the first breakpoint it
-  is constant at that point's left value, right of the last breakpoint it is
-  constant at that point's right value.  With no breakpoints at all the
-  function is a constant.
-* **Jumps and evaluation.**  ``y_left != y_right`` is a jump.  ``f(x)``
-  returns the right-hand limit ``f(x+)`` (the function is right-continuous);
-  ``f.left(x)`` and ``f.right(x)`` give both one-sided limits.  Integrals
-  ignore jumps (they have measure zero).
-* **Canonical form.**  At construction, breakpoints that are not needed are
-  removed: interior points without a jump where the two adjacent pieces have
-  the same slope, and end points whose outer piece is flat and continues the
-  constant extension.  Hence two functions that are equal as functions have
-  the same stored points, compare equal and hash equal.
-* **Numbers.**  The class is generic over the number type.  ``int`` and
-  :class:`fractions.Fraction` inputs give ``int``/``Fraction`` outputs,
-  computed exactly (division of two ints yields a ``Fraction``); floats give
-  floats.  Exact values are never converted to float, with one deliberate
-  exception: evaluating at a *float numpy array* samples the function in
-  float64 arithmetic.  A function is *exact* when every stored number is an
-  int or a Fraction.  Passing a float scalar to an exact function (as an
-  evaluation point, integration bound or arithmetic operand), or combining an
-  exact function with an inexact one, raises :class:`TypeError` instead of
-  silently losing exactness; use ``Fraction('2.5')``, a numpy array, or
-  :meth:`PiecewiseLinear.to_float`.  ``bool`` is rejected as a number, numpy
-  integer/float scalars are converted to ``int``/``float``, non-finite values
-  are rejected in the definition of a function.
+Conventions:
 
+* **Breakpoints.** A function is given by points ``(x, y)`` or ``(x, y_left, y_right)`` with
+  ``x`` strictly ascending. Between two consecutive breakpoints the function is linear, joining
+  the right value of the first to the left value of the second. Left of the first breakpoint it
+  is constant at that point's left value, right of the last breakpoint it is constant at that
+  point's right value. With no breakpoints at all the function is a constant.
+* **Jumps and evaluation.** ``y_left != y_right`` is a jump. ``f(x)`` returns the right-hand
+  limit ``f(x+)`` (the function is right-continuous); ``f.left(x)`` and ``f.right(x)`` give both
+  one-sided limits. Integrals ignore jumps (they have measure zero).
+* **Canonical form.** At construction, breakpoints that are not needed are removed: interior
+  points without a jump where the two adjacent pieces have the same slope, and end points whose
+  outer piece is flat and continues the constant extension. Hence two functions that are equal
+  as functions have the same stored points, compare equal and hash equal.
+* **Numbers.** The class is generic over the number type. ``int`` and ``Fraction`` inputs give
+  ``int``/``Fraction`` outputs, computed exactly (division of two ints yields a ``Fraction``);
+  floats give floats. Exact values are never converted to float, with one deliberate exception:
+  evaluating at a *float numpy array* samples the function in float64 arithmetic. A function is
+  *exact* when every stored number is an int or a Fraction. Passing a float scalar to an exact
+  function (as an evaluation point, integration bound or arithmetic operand), or combining an
+  exact function with an inexact one, raises ``TypeError`` instead of silently losing
+  exactness; use ``Fraction('2.5')``, a numpy array, or ``PiecewiseLinear.to_float``. ``bool``
+  is rejected as a number, numpy integer/float scalars are converted to ``int``/``float``,
+  non-finite values are rejected in the definition of a function.
+
+Examples
+--------
 >>> from fractions import Fraction
 >>> f = PiecewiseLinear([(0, 0), (1, 1, 3), (2, 1)])
 >>> f(Fraction(1, 2)), f(1), f.left(1), f(5)
@@ -145,11 +139,29 @@ def _canonicalise(xs, yl, yr):
 class PiecewiseLinear:
     """An immutable piecewise-linear function of one real variable, jumps allowed.
 
-    ``points`` is an iterable of ``(x, y)`` or ``(x, y_left, y_right)``
-    tuples with ``x`` strictly ascending; ``constant`` gives the value of a
-    function without breakpoints (and must be omitted otherwise).
-    Runtime complexity of construction: O(n).
+    Parameters
+    ----------
+    points : iterable of tuple, optional
+        ``(x, y)`` or ``(x, y_left, y_right)`` tuples with ``x`` strictly ascending. Left of the first
+        point the function is constant at its left value, right of the last at its right value.
+    constant : number, optional
+        The value of a function without breakpoints (``points`` empty); must be omitted otherwise.
 
+    Raises
+    ------
+    ValueError
+        ``x`` not strictly ascending, a point of the wrong length, a non-finite value, or
+        ``constant`` given together with points.
+    TypeError
+        A coordinate that is not a real number (or is a bool).
+
+    Notes
+    -----
+    Runtime complexity of construction: O(n) for n points. The stored form is canonical (redundant
+    breakpoints removed), so equal functions compare and hash equal.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> f = PiecewiseLinear([(0, 0), (2, Fraction(1, 2))])
     >>> f
@@ -257,10 +269,19 @@ class PiecewiseLinear:
 
     @property
     def points(self):
-        """The canonical breakpoints as a tuple of ``(x, y_left, y_right)``.
+        """The canonical breakpoints.
 
+        Returns
+        -------
+        tuple of tuple
+            ``(x, y_left, y_right)`` for each breakpoint, x ascending.
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (1, 1, 2)]).points
         ((0, 0, 0), (1, 1, 2))
         """
@@ -268,15 +289,35 @@ class PiecewiseLinear:
 
     @property
     def breakpoints(self):
-        """The x coordinates of the canonical breakpoints, ascending."""
+        """The x coordinates of the canonical breakpoints.
+
+        Returns
+        -------
+        tuple
+            The breakpoints' x, ascending (empty for a constant).
+
+        Examples
+        --------
+        >>> PiecewiseLinear([(0, 0), (1, 1), (2, 2), (3, 0)]).breakpoints
+        (0, 2, 3)
+        """
         return self._xs
 
     @property
     def jumps(self):
         """The breakpoints where the left and right values differ.
 
+        Returns
+        -------
+        tuple
+            The x of every jump, ascending.
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (1, 1, 2), (3, 0)]).jumps
         (1,)
         """
@@ -284,17 +325,35 @@ class PiecewiseLinear:
 
     @property
     def constant_left(self):
-        """The constant value of the function left of all breakpoints."""
+        """The constant value of the function left of all breakpoints.
+
+        Examples
+        --------
+        >>> PiecewiseLinear([(0, 2), (1, 0)]).constant_left
+        2
+        """
         return self._cl
 
     @property
     def constant_right(self):
-        """The constant value of the function right of all breakpoints."""
+        """The constant value of the function right of all breakpoints.
+
+        Examples
+        --------
+        >>> PiecewiseLinear([(0, 2), (1, 0)]).constant_right
+        0
+        """
         return self._cr
 
     @property
     def is_exact(self):
-        """True if every stored number is an int or a Fraction."""
+        """True if every stored number is an int or a Fraction.
+
+        Examples
+        --------
+        >>> PiecewiseLinear([(0, 0), (1, 1)]).is_exact, PiecewiseLinear([(0, 0.0), (1, 1)]).is_exact
+        (True, False)
+        """
         return self._exact
 
     # -- scalar argument handling -------------------------------------------
@@ -350,12 +409,28 @@ class PiecewiseLinear:
     def __call__(self, x):
         """Evaluate at ``x``, taking the right-hand limit ``f(x+)`` at jumps.
 
-        A scalar gives a scalar (exact for exact inputs).  A numpy array of
-        ints/floats gives a float64 array of the same shape (computed with
-        ``np.searchsorted``); an object array (e.g. of Fractions) gives an
-        object array of exact values.
+        Parameters
+        ----------
+        x : int, Fraction, float or numpy.ndarray
+            Where to evaluate. A float scalar is allowed only for an inexact function. A numpy array of
+            ints or floats is sampled in float64; an object array (of Fractions, say) exactly.
+
+        Returns
+        -------
+        number or numpy.ndarray
+            A scalar for a scalar (exact for exact inputs); an array of the shape of ``x`` otherwise.
+
+        Raises
+        ------
+        TypeError
+            A float scalar at an exact function, or an argument that is not a number or array.
+
+        Notes
+        -----
         Runtime complexity: O(log n) for a scalar, O(m log n) for m samples.
 
+        Examples
+        --------
         >>> from fractions import Fraction
         >>> f = PiecewiseLinear([(0, 0), (1, 1, 3), (3, 0)])
         >>> f(Fraction(1, 3)), f(1), f(2)
@@ -416,10 +491,29 @@ class PiecewiseLinear:
         return np.asarray(out, dtype=np.float64)
 
     def left(self, x):
-        """The left-hand limit ``f(x-)`` at a scalar ``x``.
+        """The left-hand limit ``f(x-)``.
 
+        Parameters
+        ----------
+        x : int, Fraction or float
+            A scalar (a float only for an inexact function).
+
+        Returns
+        -------
+        number
+            The limit of f from the left at x.
+
+        Raises
+        ------
+        TypeError
+            A float at an exact function.
+
+        Notes
+        -----
         Runtime complexity: O(log n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (1, 1, 3), (3, 0)]).left(1)
         1
         """
@@ -429,10 +523,29 @@ class PiecewiseLinear:
         return self._left_raw(x)
 
     def right(self, x):
-        """The right-hand limit ``f(x+)`` at a scalar ``x`` (same as ``f(x)``).
+        """The right-hand limit ``f(x+)``, the same as ``f(x)``.
 
+        Parameters
+        ----------
+        x : int, Fraction or float
+            A scalar (a float only for an inexact function).
+
+        Returns
+        -------
+        number
+            The limit of f from the right at x.
+
+        Raises
+        ------
+        TypeError
+            A float at an exact function.
+
+        Notes
+        -----
         Runtime complexity: O(log n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (1, 1, 3), (3, 0)]).right(1)
         3
         """
@@ -442,11 +555,33 @@ class PiecewiseLinear:
         return self._right_raw(x)
 
     def slope(self, x, side="right"):
-        """Slope of the piece at ``x``: right derivative, or left with ``side="left"``.
+        """The slope of the piece at ``x``.
 
-        Outside the breakpoints the slope is 0.
+        Parameters
+        ----------
+        x : int, Fraction or float
+            A scalar (a float only for an inexact function).
+        side : {"right", "left"}, optional
+            The right derivative (default) or the left one, which differ at a breakpoint.
+
+        Returns
+        -------
+        number
+            The slope there; 0 outside the breakpoints.
+
+        Raises
+        ------
+        ValueError
+            ``side`` is neither "left" nor "right".
+        TypeError
+            A float at an exact function.
+
+        Notes
+        -----
         Runtime complexity: O(log n).
 
+        Examples
+        --------
         >>> f = PiecewiseLinear([(0, 0), (2, 1), (3, 0)])
         >>> f.slope(2), f.slope(2, side="left"), f.slope(-1)
         (-1, Fraction(1, 2), 0)
@@ -469,8 +604,17 @@ class PiecewiseLinear:
     def slopes(self):
         """The slopes of the finite pieces between consecutive breakpoints.
 
+        Returns
+        -------
+        tuple
+            n - 1 slopes for n breakpoints (the outer pieces, of slope 0, are not included).
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (2, 1), (3, 0)]).slopes()
         (Fraction(1, 2), -1)
         """
@@ -511,12 +655,31 @@ class PiecewiseLinear:
     def integral(self, a=None, b=None):
         """The exact integral of the function from ``a`` to ``b``.
 
-        ``a`` and ``b`` default to the first and last *canonical*
-        breakpoint, i.e. those of :attr:`breakpoints` (for a function without
-        breakpoints, omitting both gives 0, omitting only one is an error).  ``a > b`` gives the negative; jumps do not
-        contribute.
-        Runtime complexity: O(log n) after an O(n) first call.
+        Parameters
+        ----------
+        a, b : number, optional
+            The bounds. They default to the first and last canonical breakpoint (those of
+            ``breakpoints``). For a function without breakpoints, omitting both gives 0 and omitting only
+            one is an error. ``a > b`` gives the negative. Jumps do not contribute.
 
+        Returns
+        -------
+        number
+            The integral, exact for an exact function.
+
+        Raises
+        ------
+        ValueError
+            Only one bound given for a function without breakpoints.
+        TypeError
+            A float bound for an exact function.
+
+        Notes
+        -----
+        Runtime complexity: O(log n) after an O(n) first call (the cumulative integrals are cached).
+
+        Examples
+        --------
         >>> from fractions import Fraction
         >>> f = PiecewiseLinear([(0, 0), (1, 1, 3), (3, 0)])
         >>> f.integral(), f.integral(Fraction(1, 2), 2), f.integral(3, 0)
@@ -546,10 +709,19 @@ class PiecewiseLinear:
     # -- extrema ------------------------------------------------------------
 
     def min(self):
-        """The infimum over the real line (both one-sided values and the extensions).
+        """The infimum over the real line.
 
+        Returns
+        -------
+        number
+            The smallest of the one-sided values at the breakpoints and of the constant extensions.
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (1, 1, -2), (3, 0)]).min()
         -2
         """
@@ -558,10 +730,19 @@ class PiecewiseLinear:
         return min(min(self._yl), min(self._yr))
 
     def max(self):
-        """The supremum over the real line (both one-sided values and the extensions).
+        """The supremum over the real line.
 
+        Returns
+        -------
+        number
+            The largest of the one-sided values at the breakpoints and of the constant extensions.
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (1, 1, -2), (3, 0)]).max()
         1
         """
@@ -574,8 +755,17 @@ class PiecewiseLinear:
     def to_float(self):
         """A copy of the function with every number converted to float.
 
+        Returns
+        -------
+        PiecewiseLinear
+            An inexact function, for plotting or for combining with float data.
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (2, 1)]).to_float()
         PiecewiseLinear([(0.0, 0.0), (2.0, 1.0)])
         """
@@ -624,8 +814,27 @@ class PiecewiseLinear:
     def __add__(self, other):
         """``f + g`` pointwise, or ``f + c`` for a scalar ``c``.
 
-        Runtime complexity: O((n + m) log(n + m)).
+        Parameters
+        ----------
+        other : PiecewiseLinear or number
+            The function or the constant to add.
 
+        Returns
+        -------
+        PiecewiseLinear
+            The sum, on the union of the breakpoints.
+
+        Raises
+        ------
+        TypeError
+            An exact function combined with an inexact one, or with a float.
+
+        Notes
+        -----
+        Runtime complexity: O((n + m) log(n + m)) for two functions, O(n) for a scalar.
+
+        Examples
+        --------
         >>> f = PiecewiseLinear([(0, 0), (2, 2)])
         >>> f + PiecewiseLinear([(1, 0), (2, -1)])
         PiecewiseLinear([(0, 0), (1, 1)])
@@ -649,8 +858,27 @@ class PiecewiseLinear:
     def __sub__(self, other):
         """``f - g`` pointwise, or ``f - c`` for a scalar ``c``.
 
-        Runtime complexity: O((n + m) log(n + m)).
+        Parameters
+        ----------
+        other : PiecewiseLinear or number
+            The function or the constant to subtract.
 
+        Returns
+        -------
+        PiecewiseLinear
+            The difference, on the union of the breakpoints.
+
+        Raises
+        ------
+        TypeError
+            An exact function combined with an inexact one, or with a float.
+
+        Notes
+        -----
+        Runtime complexity: O((n + m) log(n + m)) for two functions, O(n) for a scalar.
+
+        Examples
+        --------
         >>> PiecewiseLinear([(0, 0), (2, 2)]) - PiecewiseLinear([(0, 0), (2, 2)])
         PiecewiseLinear([], constant=0)
         """
@@ -677,14 +905,35 @@ class PiecewiseLinear:
         return self
 
     def __mul__(self, other):
-        """``f * a`` for a scalar ``a``.
+        """``f * a`` for a scalar ``a`` (``a * f`` is the same).
 
+        Parameters
+        ----------
+        other : number
+            The factor. The product of two functions is not piecewise linear and is not defined.
+
+        Returns
+        -------
+        PiecewiseLinear
+            Every value multiplied by ``a``.
+
+        Raises
+        ------
+        TypeError
+            A float factor for an exact function.
+
+        Notes
+        -----
         Runtime complexity: O(n).
 
+        Examples
+        --------
         >>> from fractions import Fraction
         >>> g = PiecewiseLinear([(0, 0), (1, 3)]) * Fraction(1, 2)
         >>> g(1), g.slope(0)
         (Fraction(3, 2), Fraction(3, 2))
+        >>> 2 * PiecewiseLinear([(0, 0), (1, 1)])
+        PiecewiseLinear([(0, 0), (1, 2)])
         """
         if isinstance(other, PiecewiseLinear):
             return NotImplemented  # the product is not piecewise linear
