@@ -13,12 +13,33 @@ __all__ = ["UnsupportedRegimeError"]
 class UnsupportedRegimeError(RuntimeError):
     """The laws do not cover this state; nothing is guessed.
 
-    Attributes: ``time`` and ``x`` (where it happened; ``None`` if not yet known), ``law`` (the law
-    or docs/model.md section that failed) and ``detail`` (what was found).
+    Raised where a run leaves the laws of docs/model.md §3 (docs/model.md §3.6): a boundary speed
+    outside its law's range, a cliff reached by a front, an inflow ramping up from 0, and the other
+    cases listed there. The message reads ``<law> does not cover this state at t = ..., x = ...:
+    <detail>``.
 
+    Parameters
+    ----------
+    law : str
+        The law that failed, with the section of docs/model.md that states it, e.g.
+        ``"front, regime B (docs/model.md §3.2)"``.
+    detail : str
+        What was found.
+    time, x : number or None, optional
+        When and where it happened; ``None`` if not yet known (the engine fills them in).
+
+    Attributes
+    ----------
+    law, detail, time, x
+        As given.
+
+    Examples
+    --------
     >>> e = UnsupportedRegimeError(law="front, regime B (docs/model.md §3.2)", detail="R_x = 0", time=2, x=-1)
     >>> print(e)
     front, regime B (docs/model.md §3.2) does not cover this state at t = 2, x = -1: R_x = 0
+    >>> isinstance(e, RuntimeError)
+    True
     """
 
     def __init__(self, *, law: str, detail: str, time=None, x=None):
@@ -38,7 +59,24 @@ class UnsupportedRegimeError(RuntimeError):
         return f"{self.law} does not cover this state{at}: {self.detail}"
 
     def at(self, time, x) -> "UnsupportedRegimeError":
-        """Return a copy that names the time and the place (fills only what is missing)."""
+        """A copy that names the time and the place, filling only what is missing.
+
+        Parameters
+        ----------
+        time, x : number
+            When and where the state was met.
+
+        Returns
+        -------
+        UnsupportedRegimeError
+            The same law and detail, with ``time`` and ``x`` set where they were ``None``.
+
+        Examples
+        --------
+        >>> e = UnsupportedRegimeError(law="tail, regime B (docs/model.md §3.3)", detail="r_x = 0", x=-3)
+        >>> print(e.at(5, -1))
+        tail, regime B (docs/model.md §3.3) does not cover this state at t = 5, x = -3: r_x = 0
+        """
         return UnsupportedRegimeError(
             law=self.law,
             detail=self.detail,

@@ -27,13 +27,14 @@ class OpenEdge:
     at : int, Fraction or float
         The place of the edge, ``-L < 0``; the pile must start at or right of it.
     height : number or None, optional
-        The static height kept at the edge; ``None`` (the default) takes the initial pile's
-        height there.
+        The static height kept at the edge: the initial pile's height there. ``None`` (the
+        default) takes it; a different value is refused.
 
     Raises
     ------
     ValueError
-        When the simulation is built: ``at`` is not below 0, or the pile extends beyond it.
+        When the simulation is built: ``at`` is not below 0, the pile extends beyond it, or
+        ``height`` differs from the pile's height at the edge.
 
     Examples
     --------

@@ -25,10 +25,35 @@ FLOAT = "float"
 
 
 def kind_of(value, name: str) -> str:
-    """Classify a user value as EXACT or FLOAT; raise TypeError for anything that is not a real number.
+    """Classify a user value as exact or float.
 
+    Parameters
+    ----------
+    value : object
+        The value given by the user.
+    name : str
+        Its name, for the error message.
+
+    Returns
+    -------
+    str
+        ``EXACT`` for an int, a Fraction (any ``numbers.Rational``) or a Decimal, ``FLOAT`` for a
+        float (any other ``numbers.Real``).
+
+    Raises
+    ------
+    TypeError
+        A bool, a string (the message suggests ``Fraction('...')``), or anything else that is not a
+        real number.
+
+    Examples
+    --------
     >>> kind_of(Fraction(1, 3), "v"), kind_of(2, "v"), kind_of(0.5, "v")
     ('exact', 'exact', 'float')
+    >>> kind_of("1/3", "v")
+    Traceback (most recent call last):
+    ...
+    TypeError: v must be a number, not a string (got '1/3'); write Fraction('1/3') for an exact value
     """
     if isinstance(value, bool):
         raise TypeError(f"{name} must be a real number, not a bool (got {value!r})")
@@ -49,10 +74,37 @@ def _float_fix(value) -> str:
 
 
 def decide_mode(named_values: dict, exact: bool | None = None) -> str:
-    """Decide the run's mode from its parameters.
+    """Decide a run's mode from its parameters.
 
-    ``exact=None`` infers it: any float gives FLOAT, otherwise EXACT; an exact Fraction next to a
-    float is refused. ``exact=True`` demands exact inputs; ``exact=False`` converts to floats.
+    Parameters
+    ----------
+    named_values : dict
+        The parameters by name (``{"v": ..., "v_u": ..., "theta_f": ...}``).
+    exact : bool or None, optional
+        ``None`` infers the mode: any float gives ``FLOAT``, otherwise ``EXACT``. ``True`` demands
+        exact inputs; ``False`` gives ``FLOAT`` whatever the inputs.
+
+    Returns
+    -------
+    str
+        ``EXACT`` or ``FLOAT``.
+
+    Raises
+    ------
+    TypeError
+        A float with ``exact=True``; a Fraction next to a float with ``exact=None`` (almost always a
+        slip, since ``Fraction + float`` silently gives a float); a value that is not a number.
+
+    Examples
+    --------
+    >>> decide_mode({"v": 1, "v_u": Fraction(1, 2)}), decide_mode({"v": 1, "v_u": 0.5})
+    ('exact', 'float')
+    >>> decide_mode({"v": Fraction(3, 10)}, exact=False)
+    'float'
+    >>> decide_mode({"v": Fraction(3, 10), "v_u": 1.0})
+    Traceback (most recent call last):
+    ...
+    TypeError: v_u is a float (1.0) but v is exact (Fraction(3, 10)); ...
     """
     kinds = {name: kind_of(val, name) for name, val in named_values.items()}
     floats = [n for n, k in kinds.items() if k == FLOAT]
@@ -80,10 +132,33 @@ def decide_mode(named_values: dict, exact: bool | None = None) -> str:
 
 
 def rational_type(backend: str | None):
-    """The exact number type of a backend: ``fractions.Fraction``, or ``gmpy2.mpq`` for 'gmpy2'.
+    """The exact number type of a backend.
 
+    Parameters
+    ----------
+    backend : {"fractions", "gmpy2"} or None
+        ``"fractions"`` (or ``None``) for ``fractions.Fraction``; ``"gmpy2"`` for ``gmpy2.mpq``.
+
+    Returns
+    -------
+    type
+        The rational type exact runs compute with.
+
+    Raises
+    ------
+    ImportError
+        ``"gmpy2"`` without gmpy2 installed (the message says how to install it).
+    ValueError
+        Any other backend name.
+
+    Examples
+    --------
     >>> rational_type("fractions")
     <class 'fractions.Fraction'>
+    >>> rational_type("decimal")
+    Traceback (most recent call last):
+    ...
+    ValueError: backend must be 'fractions' or 'gmpy2' (got 'decimal')
     """
     if backend in (None, "fractions"):
         return Fraction
@@ -97,10 +172,36 @@ def rational_type(backend: str | None):
 
 
 def to_mode(value, mode: str, name: str, rational=Fraction):
-    """Convert a user value into the run's number type, or refuse a float in an exact run.
+    """Convert a user value into a run's number type.
 
+    Parameters
+    ----------
+    value : int, Fraction, Decimal or float
+        The value given by the user.
+    mode : str
+        ``EXACT`` or ``FLOAT``.
+    name : str
+        Its name, for the error message.
+    rational : type, optional
+        The rational type of exact mode (``Fraction``, or ``gmpy2.mpq``).
+
+    Returns
+    -------
+    number
+        ``value`` as a ``rational`` in exact mode, as a float in float mode.
+
+    Raises
+    ------
+    TypeError
+        A float in exact mode (the message names the argument and gives the fix), or a value that is
+        not a number.
+
+    Examples
+    --------
     >>> to_mode(3, EXACT, "t")
     Fraction(3, 1)
+    >>> to_mode(Fraction(1, 2), FLOAT, "t")
+    0.5
     >>> to_mode(2.5, EXACT, "t")
     Traceback (most recent call last):
     ...
@@ -128,8 +229,27 @@ def _check_finite(value, name: str) -> None:
 
 
 def positive(value, name: str) -> None:
-    """Raise ValueError unless value is a finite number > 0.
+    """Check that a value is a finite number > 0.
 
+    Parameters
+    ----------
+    value : number
+        The value to check.
+    name : str
+        Its name, for the error message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ValueError
+        ``value`` is NaN, infinite, zero or negative (the message names it and its value).
+
+    Examples
+    --------
+    >>> positive(Fraction(1, 2), "theta_f")
     >>> positive(-0.5, "theta_f")
     Traceback (most recent call last):
     ...
@@ -141,7 +261,32 @@ def positive(value, name: str) -> None:
 
 
 def nonnegative(value, name: str) -> None:
-    """Raise ValueError unless value is a finite number >= 0."""
+    """Check that a value is a finite number >= 0.
+
+    Parameters
+    ----------
+    value : number
+        The value to check.
+    name : str
+        Its name, for the error message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ValueError
+        ``value`` is NaN, infinite or negative.
+
+    Examples
+    --------
+    >>> nonnegative(0, "r0")
+    >>> nonnegative(-1, "r0")
+    Traceback (most recent call last):
+    ...
+    ValueError: r0 must be a number >= 0 (got -1)
+    """
     _check_finite(value, name)
     if not value >= 0:
         raise ValueError(f"{name} must be a number >= 0 (got {value!r})")

@@ -22,14 +22,37 @@ def _pair(item, name, i):
 
 
 def pile_points(model, pile):
-    """Check an initial static pile and return its ``(x, h_left, h_right)`` points.
+    """Check an initial static pile and return its points.
 
-    ``pile`` is ``[(x0, h0), ..., (0, hN)]``: x ascending, the last point at the wall x = 0, every
-    segment's slope <= theta_f (nothing above the repose slope can stand). An x given twice is a
-    cliff, ``(x, h_left), (x, h_right)``: the ground drops toward the wall there (h_left > h_right;
-    a face rising toward the wall would be steeper than theta_f). Left of the first point the floor
-    is flat at h0.
+    Parameters
+    ----------
+    model : ThickFlow
+        The model: its number type converts the values, its ``theta_f`` bounds the slopes.
+    pile : list of (x, h)
+        ``[(x0, h0), ..., (0, hN)]``: x ascending, the last point at the wall x = 0, every segment's
+        slope at most theta_f (nothing above the repose slope can stand). An x given twice is a
+        cliff, ``(x, h_left), (x, h_right)``: the ground drops toward the wall there
+        (``h_left > h_right``). Left of the first point the floor is flat at h0.
 
+    Returns
+    -------
+    list of tuple
+        ``(x, h_left, h_right)`` for each point, in the model's number type.
+
+    Raises
+    ------
+    ValueError
+        Not ascending, not ending at x = 0, a slope above theta_f (naming the segment), a face rising
+        toward the wall, a cliff at either end, an x given more than twice, or an empty pile.
+    TypeError
+        ``pile`` is not a list of pairs, or a float in an exact run.
+
+    Notes
+    -----
+    Runtime complexity: O(n) for n points.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> from thickflow_events import ThickFlow
     >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
@@ -81,18 +104,49 @@ def pile_points(model, pile):
 
 
 def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
-    """Check the inflow and return r0(t) as a PiecewiseLinear in t.
+    """Check the inflow and return r0(t).
 
-    ``r0=c`` is shorthand for ``inflow=[(0, c)]``. A schedule ``[(t0, q0), (t1, q1), ...]`` starts
-    at t0 = 0, is linear between points, jumps where a time repeats, and stays constant after the
-    last point. Values must be >= 0.
+    Parameters
+    ----------
+    model : ThickFlow
+        The model, whose number type converts the values.
+    r0 : number, optional
+        A constant inflow (> 0); shorthand for ``inflow=[(0, r0)]``.
+    inflow : list of (t, q), optional
+        A schedule ``[(t0, q0), (t1, q1), ...]`` starting at t0 = 0: linear between points, a jump
+        where a time repeats, constant after the last point. Values must be >= 0.
 
+    Returns
+    -------
+    PiecewiseLinear
+        r0 as a function of t.
+
+    Raises
+    ------
+    ValueError
+        Both or neither of ``r0`` and ``inflow``; a negative or non-finite value; a schedule that
+        does not start at t = 0, goes back in time, jumps at t = 0 or repeats a time more than twice.
+    TypeError
+        ``inflow`` is not a list of pairs, or a float in an exact run.
+
+    Notes
+    -----
+    Runtime complexity: O(n) for n points.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> from thickflow_events import ThickFlow
     >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
     >>> f = inflow_function(m, inflow=[(0, 1), (5, 1), (5, 0)])
     >>> f(Fraction(4)), f(Fraction(5)), f(Fraction(9))
     (Fraction(1, 1), Fraction(0, 1), Fraction(0, 1))
+    >>> inflow_function(m, r0=2)
+    PiecewiseLinear([], constant=Fraction(2, 1))
+    >>> inflow_function(m, inflow=[(1, 1)])
+    Traceback (most recent call last):
+    ...
+    ValueError: the inflow schedule must start at t = 0 (got t = 1); ...
     """
     if r0 is not None and inflow is not None:
         raise ValueError("give either r0=... or inflow=[...], not both")
@@ -136,12 +190,33 @@ def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
 
 
 def far_boundary(model, far, pile_pts):
-    """Check the far boundary; return None or its owner (``boundaries.OpenEdgeBoundary`` or
-    ``boundaries.ClosedWallBoundary``) at x with the pile's height there.
+    """Check the far boundary and build its owner.
 
-    ``at`` must be < 0 and not right of any pile point; an open edge's height is the pile's height
-    there (giving another one is refused).
+    Parameters
+    ----------
+    model : ThickFlow
+        The model, whose number type converts the values.
+    far : OpenEdge, ClosedWall or None
+        The far boundary asked for.
+    pile_pts : list of tuple
+        The pile's points, as ``pile_points`` returns them.
 
+    Returns
+    -------
+    OpenEdgeBoundary, ClosedWallBoundary or None
+        The boundary object at x = ``far.at`` with the pile's height there (``None`` for no far
+        boundary).
+
+    Raises
+    ------
+    ValueError
+        ``at`` is not below 0, the pile extends beyond it, or an open edge's ``height`` differs from
+        the pile's height there.
+    TypeError
+        ``far`` is not an OpenEdge, a ClosedWall or None.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> from thickflow_events import ThickFlow, OpenEdge
     >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))

@@ -16,11 +16,21 @@ __all__ = ["StaticProfile"]
 
 
 class StaticProfile:
-    """A continuous or jumping piecewise-linear surface, flat left of its first point.
+    """The static ground of a run: a piecewise-linear surface, jumps allowed, flat left of its first point.
 
-    ``xs``, ``left`` and ``right`` are parallel lists in ascending x, in the run's number type
-    (Fractions in an exact run: the engine converts every input first).
+    It is the one mutable profile of a simulation: the initial pile, and the trails that tails and
+    retreating fronts lay down (``assign``).
 
+    Parameters
+    ----------
+    points : iterable of tuple
+        ``(x, h_left, h_right)`` in ascending x, in the run's number type (Fractions in an exact run:
+        the engine converts every input first).
+    floor : number, optional
+        The height left of the first point; defaults to that point's left value.
+
+    Examples
+    --------
     >>> from fractions import Fraction as F
     >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))])
     >>> g.value_left(F(-1)), g.slope_left(F(-1)), g.break_below(F(-1))
@@ -39,7 +49,28 @@ class StaticProfile:
         self.floor = floor if floor is not None else self.left[0]
 
     def value_left(self, x):
-        """The surface height just left of x. O(log n)."""
+        """The surface height just left of ``x``.
+
+        Parameters
+        ----------
+        x : number
+            The place.
+
+        Returns
+        -------
+        number
+            The left limit of the surface at x.
+
+        Notes
+        -----
+        Runtime complexity: O(log n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> StaticProfile([(F(-1), F(0), F(0)), (F(0), F(2), F(1))]).value_left(F(0))
+        Fraction(2, 1)
+        """
         return self._on_piece(bisect_left(self.xs, x), x)
 
     def _on_piece(self, i, x):
@@ -54,7 +85,29 @@ class StaticProfile:
         return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 
     def slope_left(self, x):
-        """The slope of the piece just left of x. O(log n)."""
+        """The slope of the piece just left of ``x``.
+
+        Parameters
+        ----------
+        x : number
+            The place.
+
+        Returns
+        -------
+        number
+            The slope there; 0 on the flat floor and right of the last point.
+
+        Notes
+        -----
+        Runtime complexity: O(log n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))])
+        >>> g.slope_left(F(-1)), g.slope_left(F(-3))
+        (Fraction(1, 2), Fraction(0, 1))
+        """
         xs = self.xs
         i = bisect_left(xs, x)
         if i == 0 or i == len(xs):
@@ -62,21 +115,85 @@ class StaticProfile:
         return (self.left[i] - self.right[i - 1]) / (xs[i] - xs[i - 1])
 
     def breaks_around(self, x) -> list:
-        """The breakpoints on either side of x (at most two), for snapping to one. O(log n)."""
+        """The breakpoints on either side of ``x``, for snapping a place to one.
+
+        Parameters
+        ----------
+        x : number
+            The place.
+
+        Returns
+        -------
+        list
+            At most two breakpoints: the last at or left of x and the next one.
+
+        Notes
+        -----
+        Runtime complexity: O(log n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> StaticProfile([(F(-2), F(0), F(0)), (F(-1), F(1), F(1)), (F(0), F(1), F(1))]).breaks_around(F(-3, 2))
+        [Fraction(-2, 1), Fraction(-1, 1)]
+        """
         xs = self.xs
         i = bisect_right(xs, x)
         return xs[max(i - 1, 0):i + 1]
 
     def break_below(self, x):
-        """The largest breakpoint strictly left of x, or None. O(log n)."""
+        """The largest breakpoint strictly left of ``x``.
+
+        Parameters
+        ----------
+        x : number
+            The place.
+
+        Returns
+        -------
+        number or None
+            That breakpoint, or None if there is none.
+
+        Notes
+        -----
+        Runtime complexity: O(log n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))])
+        >>> g.break_below(F(0)), g.break_below(F(-2))
+        (Fraction(-2, 1), None)
+        """
         i = bisect_left(self.xs, x)
         return self.xs[i - 1] if i else None
 
     def assign(self, a, b, ya, yb) -> None:
-        """Lay the straight surface from (a, ya) to (b, yb) over [a, b], keeping the rest.
+        """Lay the straight surface from ``(a, ya)`` to ``(b, yb)`` over [a, b], keeping the rest.
 
         The old values just outside [a, b] stay as the outer one-sided limits at a and b.
+
+        Parameters
+        ----------
+        a, b : number
+            The ends, ``a <= b`` (nothing happens when they are equal).
+        ya, yb : number
+            The new heights at a (right limit) and at b (left limit).
+
+        Returns
+        -------
+        None
+
+        Notes
+        -----
         Runtime complexity: O(n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(0), F(0))])
+        >>> g.assign(F(-1), F(0), F(1), F(1)); g.points(F(-2), F(0))
+        [(Fraction(-2, 1), Fraction(0, 1), Fraction(0, 1)), (Fraction(-1, 1), Fraction(0, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(1, 1), Fraction(0, 1))]
         """
         if a == b:
             return
@@ -88,11 +205,53 @@ class StaticProfile:
         self.right[lo:hi] = [ya, outer_b]
 
     def value_right(self, x):
-        """The surface height just right of x. O(log n)."""
+        """The surface height just right of ``x``.
+
+        Parameters
+        ----------
+        x : number
+            The place.
+
+        Returns
+        -------
+        number
+            The right limit of the surface at x.
+
+        Notes
+        -----
+        Runtime complexity: O(log n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> StaticProfile([(F(-1), F(0), F(0)), (F(0), F(2), F(1))]).value_right(F(0))
+        Fraction(1, 1)
+        """
         return self._on_piece(bisect_right(self.xs, x), x)
 
     def points(self, a, b) -> list:
-        """The surface on [a, b] as ``(x, left, right)`` points, ends included. O(n)."""
+        """The surface on [a, b] as points, the ends included.
+
+        Parameters
+        ----------
+        a, b : number
+            The interval, ``a <= b``.
+
+        Returns
+        -------
+        list of tuple
+            ``(x, left, right)`` at a, at every breakpoint strictly inside, and at b.
+
+        Notes
+        -----
+        Runtime complexity: O(n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))]).points(F(-1), F(0))
+        [(Fraction(-1, 1), Fraction(1, 2), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 1), Fraction(1, 1))]
+        """
         lo = bisect_right(self.xs, a)
         hi = bisect_left(self.xs, b)
         pts = [(a, self.value_left(a), self.value_right(a))]
@@ -102,5 +261,21 @@ class StaticProfile:
         return pts
 
     def function(self) -> PiecewiseLinear:
-        """The whole surface as a PiecewiseLinear (constant right of its last point)."""
+        """The whole surface as a PiecewiseLinear, constant right of its last point.
+
+        Returns
+        -------
+        PiecewiseLinear
+            The surface (flat at the floor's height left of the first point).
+
+        Notes
+        -----
+        Runtime complexity: O(n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))]).function()
+        PiecewiseLinear([(Fraction(-2, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(1, 1))])
+        """
         return PiecewiseLinear(list(zip(self.xs, self.left, self.right)))

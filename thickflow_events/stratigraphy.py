@@ -9,6 +9,8 @@ layers of width ``lambda = (v + v_u) r0 / (v_u theta_f)`` (eq. 8).
 
 The isochrones are the engine's own exact profiles (``sim.profiles()[1]``), nothing is sampled.
 
+Examples
+--------
 >>> from fractions import Fraction
 >>> from thickflow_events import Simulation, ThickFlow
 >>> sim = Simulation(ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2)), r0=1)
@@ -30,23 +32,39 @@ __all__ = ["stratigraphy"]
 
 
 def stratigraphy(sim, times) -> list:
-    """Advance ``sim`` through ``times`` and return the isochrones ``h(., t_k)``, one per time.
+    """Advance a simulation through some times and return the isochrones ``h(., t_k)``.
 
-    ``times`` is any iterable of times, each ``>= sim.time``. The simulation is advanced with
-    ``sim.run_until`` through the times in ascending order (time only moves forward), and is left
-    at the largest one. The result is a list of ``PiecewiseLinear`` static profiles in the order
-    of ``times`` as given: ``result[i]`` is ``h(., times[i])`` (exact in an exact run).
+    Parameters
+    ----------
+    sim : Simulation
+        The run. It is advanced with ``sim.run_until`` through the times in ascending order (time
+        only moves forward), and left at the largest one.
+    times : iterable of number
+        The times, each ``>= sim.time``, in any order.
 
-    Every time is brought into the run's number type before the simulation moves, so a float in
-    an exact run raises ``TypeError`` (naming it) and a time before ``sim.time`` raises
-    ``ValueError``, both leaving ``sim`` where it was. Errors of the engine itself propagate.
+    Returns
+    -------
+    list of PiecewiseLinear
+        One static profile per time, in the order of ``times`` as given: ``result[i]`` is
+        ``h(., times[i])`` (exact in an exact run). Since h never decreases in time,
+        ``result[j](x) >= result[i](x)`` whenever ``times[j] >= times[i]``.
 
-    Since h never decreases in time, ``result[j](x) >= result[i](x)`` whenever
-    ``times[j] >= times[i]``.
+    Raises
+    ------
+    TypeError
+        A float time in an exact run (naming it); ``sim`` is left where it was.
+    ValueError
+        A time before ``sim.time``, or a non-finite time; ``sim`` is left where it was.
+    UnsupportedRegimeError
+        The run reaches a state the laws do not cover (from the engine).
 
-    Runtime complexity: O(K log K) for K times, plus the events processed and O(n) per time
-    for the profile (n live breaks).
+    Notes
+    -----
+    Runtime complexity: O(K log K) for K times, plus the events processed and O(n) per time for the
+    profile (n live breaks).
 
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> from thickflow_events import Simulation, ThickFlow
     >>> sim = Simulation(ThickFlow(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2)), r0=1)
