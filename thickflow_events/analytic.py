@@ -155,9 +155,32 @@ def _float_or_none(compute):
 class PouringSolution:
     """The exact solution for constant pouring r0 onto an empty floor at a wall (docs/model.md §4).
 
-    Parameters ``v``, ``v_u``, ``theta_f``, ``r0`` must be positive finite real numbers; ints and
-    Fractions make an exact solution (every result a Fraction), any float makes a float one.
+    Written from the paper's eqs. (3)-(13) with its slips corrected; it imports nothing from the
+    engine, so the tests can use it as an independent oracle. Immutable and hashable.
 
+    Parameters
+    ----------
+    v, v_u, theta_f, r0 : int, Fraction or float
+        The rolling speed, the uphill speed, the repose slope and the inflow, all positive and
+        finite. Ints and Fractions make an exact solution (every result a Fraction), any float makes
+        a float one.
+
+    Attributes
+    ----------
+    v, v_u, theta_f, r0 : number
+        The parameters, as Fractions or floats.
+    k : number
+        ``v_u / (v + v_u)``.
+    exact : bool
+        True when every result is a Fraction.
+
+    Raises
+    ------
+    ValueError
+        A parameter that is not a real number, or is not positive and finite.
+
+    Examples
+    --------
     >>> from fractions import Fraction as F
     >>> s = PouringSolution(1, 2, 1, 1)
     >>> s.k, s.layer_width, s.time_scale, s.exact
@@ -210,8 +233,29 @@ class PouringSolution:
 
     @classmethod
     def from_model(cls, model, r0):
-        """Build from any object with attributes ``v``, ``v_u``, ``theta_f`` (duck-typed).
+        """Build from any object with attributes ``v``, ``v_u`` and ``theta_f`` (duck-typed).
 
+        Parameters
+        ----------
+        model : object
+            A ``ThickFlow``, or anything with ``v``, ``v_u`` and ``theta_f``.
+        r0 : number
+            The inflow.
+
+        Returns
+        -------
+        PouringSolution
+            The solution for those parameters.
+
+        Raises
+        ------
+        TypeError
+            ``model`` lacks one of the attributes.
+        ValueError
+            A parameter is not positive and finite.
+
+        Examples
+        --------
         >>> from types import SimpleNamespace
         >>> PouringSolution.from_model(SimpleNamespace(v=1, v_u=2, theta_f=3), 4)
         PouringSolution(v=Fraction(1, 1), v_u=Fraction(2, 1), theta_f=Fraction(3, 1), r0=Fraction(4, 1))
@@ -226,17 +270,47 @@ class PouringSolution:
 
     @property
     def layer_width(self):
-        """lambda = (v + v_u) r0 / (v_u theta_f): the period of the stall positions (eq. 8)."""
+        """The layer width ``lambda = (v + v_u) r0 / (v_u theta_f)``: the spacing of the stall positions (eq. 8).
+
+        Examples
+        --------
+        >>> PouringSolution(1, 2, 1, 1).layer_width
+        Fraction(3, 2)
+        """
         return self._lam
 
     @property
     def time_scale(self):
-        """tau = (v + v_u)^2 r0 / (v v_u^2 theta_f) = t_2 (eq. 7)."""
+        """The time scale ``tau = (v + v_u)^2 r0 / (v v_u^2 theta_f)``, equal to t_2 (eq. 7).
+
+        Examples
+        --------
+        >>> s = PouringSolution(1, 2, 1, 1)
+        >>> s.time_scale, s.time_scale == s.event_time(2)
+        (Fraction(9, 4), True)
+        """
         return self._tau
 
     def V(self, m):
-        """V_m = m v + (m + 1) v_u (the paper's script V, eq. 6), m >= 0.
+        """The paper's script V of eq. (6): ``V_m = m v + (m + 1) v_u``.
 
+        Parameters
+        ----------
+        m : int
+            The segment index, >= 0.
+
+        Returns
+        -------
+        number
+            V_m.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).V(3)
         Fraction(11, 1)
         """
@@ -260,11 +334,33 @@ class PouringSolution:
         return (m * (m + 1) // 2) * self._tau
 
     def event_time(self, n):
-        """t_n of eq. (7) for n >= 1, and t_0 = 0.
+        """The event time t_n of eq. (7).
 
-        t_{2m-1} = (m/2)(v+v_u)((m-1) v + (m+1) v_u) r0 / (v v_u^2 theta_f),
-        t_{2m} = (m(m+1)/2)(v+v_u)^2 r0 / (v v_u^2 theta_f).
+        ``t_{2m-1} = (m/2)(v+v_u)((m-1) v + (m+1) v_u) r0 / (v v_u^2 theta_f)`` (a downhill break reaches
+        the front, at ``-m lambda``) and ``t_{2m} = (m(m+1)/2)(v+v_u)^2 r0 / (v v_u^2 theta_f)`` (an uphill
+        break reaches the wall); ``t_0 = 0``.
 
+        Parameters
+        ----------
+        n : int
+            The event index, >= 0.
+
+        Returns
+        -------
+        number
+            t_n.
+
+        Raises
+        ------
+        ValueError
+            ``n`` is not an int >= 0.
+
+        Notes
+        -----
+        Runtime complexity: O(1) arithmetic operations (on numbers of O(log n) digits).
+
+        Examples
+        --------
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> [s.event_time(n) for n in range(5)]
         [Fraction(0, 1), Fraction(3, 2), Fraction(9, 4), Fraction(21, 4), Fraction(27, 4)]
@@ -275,8 +371,25 @@ class PouringSolution:
         return self._t_even(n // 2)
 
     def event_x(self, n):
-        """Where event n happens: the front at -m lambda for n = 2m - 1 (eq. 8), the wall (0) for even n.
+        """Where event n happens.
 
+        Parameters
+        ----------
+        n : int
+            The event index, >= 0.
+
+        Returns
+        -------
+        number
+            ``-m lambda`` (the front) for ``n = 2m - 1`` (eq. 8), and 0 (the wall) for even n.
+
+        Raises
+        ------
+        ValueError
+            ``n`` is not an int >= 0.
+
+        Examples
+        --------
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> [s.event_x(n) for n in range(4)]
         [Fraction(0, 1), Fraction(-3, 2), Fraction(0, 1), Fraction(-3, 1)]
@@ -287,10 +400,30 @@ class PouringSolution:
         return self._zero
 
     def segment_index(self, t):
-        """The m >= 0 with t_{2m-1} <= t < t_{2m+1} (m = 0 on [0, t_1)): the front's segment of eq. (6).
+        """The front's segment of eq. (6) at time t: the m >= 0 with t_{2m-1} <= t < t_{2m+1}.
 
-        Exact for exact t: a float estimate is corrected by exact comparisons.
+        Parameters
+        ----------
+        t : number
+            A time >= 0 (m = 0 on [0, t_1)).
 
+        Returns
+        -------
+        int
+            m.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is negative or not a finite real number.
+
+        Notes
+        -----
+        Exact for exact t: a float estimate from the quadratic is corrected by exact comparisons.
+        Runtime complexity: O(log m) exact comparisons.
+
+        Examples
+        --------
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> [s.segment_index(s.event_time(n)) for n in range(7)]
         [0, 1, 1, 2, 2, 3, 3]
@@ -309,9 +442,33 @@ class PouringSolution:
     # ------------------------------------------------------------------ the front
 
     def front_on_segment(self, m, t):
-        """Segment m of eq. (6), without range check: -(m(m+1)/2)(v+v_u)^2 r0/(v_u V_m theta_f) - v v_u t/V_m.
+        """Segment m of eq. (6), without a range check.
 
-        Valid for t_{2m-1} <= t <= t_{2m+1}; equivalently x = -v v_u (t + t_{2m}) / V_m.
+        ``x = -(m(m+1)/2)(v+v_u)^2 r0 / (v_u V_m theta_f) - v v_u t / V_m``, valid for
+        t_{2m-1} <= t <= t_{2m+1}; equivalently ``x = -v v_u (t + t_{2m}) / V_m``.
+
+        Parameters
+        ----------
+        m : int
+            The segment, >= 0.
+        t : number
+            The time.
+
+        Returns
+        -------
+        number
+            x of the line at t.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0, or ``t`` is not a finite real number.
+
+        Examples
+        --------
+        >>> s = PouringSolution(1, 2, 1, 1)
+        >>> s.front_on_segment(1, 2), s.front_on_segment(1, 2) == s.front(2)
+        (Fraction(-17, 10), True)
         """
         m = _check_index("m", m, 0)
         _check_real("t", t)
@@ -320,8 +477,29 @@ class PouringSolution:
                 / (self.v_u * Vm * self.theta_f) - self.v * self.v_u * t / Vm)
 
     def front(self, t):
-        """x of the front at time t >= 0 (eq. 6 on its segment; x = -v t on [0, t_1), eq. 3).
+        """The place of the front at time t (eq. 6 on its segment; ``x = -v t`` on [0, t_1), eq. 3).
 
+        Parameters
+        ----------
+        t : number
+            A time >= 0.
+
+        Returns
+        -------
+        number
+            x of the front.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is negative or not a finite real number.
+
+        Notes
+        -----
+        Runtime complexity: that of ``segment_index``.
+
+        Examples
+        --------
         >>> from fractions import Fraction as F
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> s.front(1), s.front(s.event_time(1)), s.front(s.event_time(2))
@@ -330,8 +508,25 @@ class PouringSolution:
         return self.front_on_segment(self.segment_index(t), t)
 
     def front_speed(self, t):
-        """dx/dt of the front: -v v_u / V_m on segment m (eq. 6); the right-hand derivative at event times.
+        """The front's speed dx/dt: ``-v v_u / V_m`` on segment m (eq. 6).
 
+        Parameters
+        ----------
+        t : number
+            A time >= 0; at an event time the right-hand derivative is returned.
+
+        Returns
+        -------
+        number
+            The speed (negative: the front moves away from the wall).
+
+        Raises
+        ------
+        ValueError
+            ``t`` is negative or not a finite real number.
+
+        Examples
+        --------
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> s.front_speed(0), s.front_speed(s.event_time(1))
         (Fraction(-1, 1), Fraction(-2, 5))
@@ -340,11 +535,18 @@ class PouringSolution:
         return -self.v * self.v_u / self.V(m)
 
     def v_d(self):
-        """Front speed magnitude on t_1 < t < t_3: v_d = v v_u / (v + 2 v_u) (eq. 6 with m = 1).
+        """The front's speed on t_1 < t < t_3, as a magnitude: ``v_d = v v_u / (v + 2 v_u)`` (eq. 6, m = 1).
 
-        The paper's text says v_d = v_u / (v + 2 v_u): a slip (dimensionally wrong; see
-        ``SLIPS_IN_THE_PAPER``). The speed is positive; the front moves at -v_d.
+        The paper's text says ``v_d = v_u / (v + 2 v_u)``: a slip (not even a speed; see
+        ``SLIPS_IN_THE_PAPER``). The front moves at ``-v_d``.
 
+        Returns
+        -------
+        number
+            v_d > 0.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).v_d()
         Fraction(2, 5)
         """
@@ -353,8 +555,25 @@ class PouringSolution:
     first_front_speed_after_switch = v_d
 
     def stall_position(self, m):
-        """x(t_{2m-1}) = -m (v + v_u) r0 / (v_u theta_f) = -m lambda (eq. 8); m = 0 gives 0 (t = 0).
+        """The stall position ``x(t_{2m-1}) = -m (v + v_u) r0 / (v_u theta_f) = -m lambda`` (eq. 8).
 
+        Parameters
+        ----------
+        m : int
+            The stall, >= 0 (m = 0 gives 0, at t = 0).
+
+        Returns
+        -------
+        number
+            x of the front at t_{2m-1}.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).stall_position(2)
         Fraction(-3, 1)
         """
@@ -362,18 +581,66 @@ class PouringSolution:
         return -m * self._lam
 
     def uphill_break_x(self, m, t):
-        """The uphill break line x = v_u (t - t_{2m}) (Fig. 2, solid lines; the caption swaps v and v_u).
+        """The uphill break line ``x = v_u (t - t_{2m})``, emitted by the front at t_{2m-1}.
 
-        Emitted by the front at t_{2m-1} (at -m lambda), it reaches the wall at t_{2m}.
+        It leaves the front (at ``-m lambda``) at t_{2m-1} and reaches the wall at t_{2m}. In the paper's
+        Fig. 2 these are the solid lines (its caption swaps v and v_u).
+
+        Parameters
+        ----------
+        m : int
+            The break's index, >= 0.
+        t : number
+            The time.
+
+        Returns
+        -------
+        number
+            x of the line at t (no range check).
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0, or ``t`` is not a finite real number.
+
+        Examples
+        --------
+        >>> s = PouringSolution(1, 2, 1, 1)
+        >>> s.uphill_break_x(1, 2), s.uphill_break_x(1, s.event_time(1)) == s.stall_position(1)
+        (Fraction(-1, 2), True)
         """
         m = _check_index("m", m, 0)
         _check_real("t", t)
         return self.v_u * (t - self._t_even(m))
 
     def downhill_break_x(self, m, t):
-        """The downhill break line x = -v (t - t_{2m}) (Fig. 2, dashed lines; the caption swaps v and v_u).
+        """The downhill break line ``x = -v (t - t_{2m})``, emitted by the wall at t_{2m}.
 
-        Emitted by the wall at t_{2m}, it reaches the front at t_{2m+1} (at -(m+1) lambda).
+        It reaches the front at t_{2m+1}, at ``-(m+1) lambda``. In the paper's Fig. 2 these are the dashed
+        lines (its caption swaps v and v_u).
+
+        Parameters
+        ----------
+        m : int
+            The break's index, >= 0.
+        t : number
+            The time.
+
+        Returns
+        -------
+        number
+            x of the line at t (no range check).
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0, or ``t`` is not a finite real number.
+
+        Examples
+        --------
+        >>> s = PouringSolution(1, 2, 1, 1)
+        >>> s.downhill_break_x(1, 3), s.downhill_break_x(1, s.event_time(3)) == s.stall_position(2)
+        (Fraction(-3, 4), True)
         """
         m = _check_index("m", m, 0)
         _check_real("t", t)
@@ -382,19 +649,67 @@ class PouringSolution:
     # ------------------------------------------------------------------ region formulas
 
     def r_wall_region(self, m, x):
-        """Eq. (9), first line: r = r0 + k theta_f x / m (no range check; time-independent).
+        """Eq. (9), first line: ``r = r0 + k theta_f x / m`` near the wall (no range check).
 
-        Valid for t_{2m-2} < t < t_{2m} on max(-v (t - t_{2m-2}), v_u (t - t_{2m})) < x < 0.
+        Valid for t_{2m-2} < t < t_{2m} on ``max(-v (t - t_{2m-2}), v_u (t - t_{2m})) < x < 0``; it does
+        not depend on t.
+
+        Parameters
+        ----------
+        m : int
+            The stage, >= 1.
+        x : number
+            The place.
+
+        Returns
+        -------
+        number
+            r there.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 1, or ``x`` is not a finite real number.
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> PouringSolution(1, 2, 1, 1).r_wall_region(1, F(-1, 2))
+        Fraction(2, 3)
         """
         m = _check_index("m", m, 1)
         _check_real("x", x)
         return self.r0 + self.k * self.theta_f * x / m
 
     def r_front_region(self, m, x, t):
-        """Eq. (9), second line: r = r0/2 + v_u V_m theta_f (x + v v_u t/V_m) / (m (m+1)(v+v_u)^2).
+        """Eq. (9), second line: r behind the front (no range check).
 
-        No range check. Valid for t_{2m-1} < t < t_{2m+1} on
-        front(t) < x < min(-v (t - t_{2m}), v_u (t - t_{2m})).
+        ``r = r0/2 + v_u V_m theta_f (x + v v_u t / V_m) / (m (m+1) (v+v_u)^2)``, valid for
+        t_{2m-1} < t < t_{2m+1} on ``front(t) < x < min(-v (t - t_{2m}), v_u (t - t_{2m}))``.
+
+        Parameters
+        ----------
+        m : int
+            The segment, >= 1.
+        x, t : number
+            The place and the time.
+
+        Returns
+        -------
+        number
+            r there.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 1, or ``x`` or ``t`` is not a finite real number.
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> s = PouringSolution(1, 2, 1, 1)
+        >>> s.r_front_region(1, F(-3, 2), 2), s.r_front_region(1, F(-3, 2), 2) == s.r(F(-3, 2), 2)
+        (Fraction(1, 9), True)
         """
         m = _check_index("m", m, 1)
         _check_real("x", x)
@@ -404,10 +719,34 @@ class PouringSolution:
                 / (m * (m + 1) * (self.v + self.v_u) ** 2))
 
     def h_region(self, m, x, t):
-        """Eq. (10): h = (m/2)(v+v_u) r0/v_u + V_m theta_f (x + v v_u t/V_m) / ((m+1)(v+v_u)).
+        """Eq. (10): the static profile in region m (no range check).
 
-        No range check. Valid on v_u (t - t_{2m+2}) < x < v_u (t - t_{2m}) and x >= front(t),
-        m = 0, 1, 2, ...; its slope V_m theta_f/((m+1)(v+v_u)) is ``slope(m + 1)``.
+        ``h = (m/2)(v+v_u) r0 / v_u + V_m theta_f (x + v v_u t / V_m) / ((m+1)(v+v_u))``, valid on
+        ``v_u (t - t_{2m+2}) < x < v_u (t - t_{2m})`` and ``x >= front(t)``, m = 0, 1, 2, ...; its slope
+        ``V_m theta_f / ((m+1)(v+v_u))`` is ``slope(m + 1)``.
+
+        Parameters
+        ----------
+        m : int
+            The region, >= 0.
+        x, t : number
+            The place and the time.
+
+        Returns
+        -------
+        number
+            h there.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0, or ``x`` or ``t`` is not a finite real number.
+
+        Examples
+        --------
+        >>> s = PouringSolution(1, 2, 1, 1)
+        >>> s.h_region(1, -1, 2), s.h_region(1, -1, 2) == s.h(-1, 2)
+        (Fraction(7, 12), True)
         """
         m = _check_index("m", m, 0)
         _check_real("x", x)
@@ -426,11 +765,29 @@ class PouringSolution:
         _check_real("t", t, minimum=0)
 
     def breakpoints(self, t):
-        """Sorted x in [front(t), 0] between which r and h are both linear: front, the one break, wall.
+        """The places in [front(t), 0] between which r and h are both linear.
 
-        On (0, t_1): [front, 0]. On [t_{2m-1}, t_{2m}): the uphill break v_u (t - t_{2m}) (of r and
-        h); on [t_{2m}, t_{2m+1}): the downhill break -v (t - t_{2m}) (of r only).
+        On [0, t_1) these are the front and the wall. On [t_{2m-1}, t_{2m}) the uphill break
+        ``v_u (t - t_{2m})`` (of r and h) lies between them; on [t_{2m}, t_{2m+1}) the downhill break
+        ``-v (t - t_{2m})`` (of r only).
 
+        Parameters
+        ----------
+        t : number
+            A time >= 0.
+
+        Returns
+        -------
+        list
+            The breakpoints' x, ascending.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is negative or not a finite real number.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).breakpoints(2)
         [Fraction(-17, 10), Fraction(-1, 2), Fraction(0, 1)]
         """
@@ -448,14 +805,37 @@ class PouringSolution:
         return points
 
     def r(self, x, t):
-        """Thickness of the rolling layer at (x, t), x <= 0, t >= 0 (eqs. 3 and 9); 0 left of the front.
+        """The thickness of the rolling layer at (x, t) (eqs. 3 and 9); 0 left of the front.
 
-        On [0, t_1) (regime A) r = r0 + k theta_f x on front <= x <= 0. For m >= 1 and
-        t_{2m-1} <= t < t_{2m+1}, with the break b = v_u (t - t_{2m}) (t < t_{2m}) or
-        b = -v (t - t_{2m}) (t >= t_{2m}): r = r0 + k theta_f x / m' on b <= x <= 0 (m' = m before
-        t_{2m}, m + 1 from t_{2m} on), and the second line of eq. (9) on front <= x < b.
-        At the front the rolling-side value (right-hand limit) is returned.
+        On [0, t_1) (regime A) ``r = r0 + k theta_f x`` on front <= x <= 0. For m >= 1 and
+        t_{2m-1} <= t < t_{2m+1}, with the break ``b = v_u (t - t_{2m})`` (t < t_{2m}) or
+        ``b = -v (t - t_{2m})`` (t >= t_{2m}): ``r = r0 + k theta_f x / m'`` on b <= x <= 0 (m' = m before
+        t_{2m}, m + 1 from t_{2m} on), and the second line of eq. (9) on front <= x < b. At the front the
+        rolling side's value (the right-hand limit) is returned.
 
+        Parameters
+        ----------
+        x : number
+            A place <= 0.
+        t : number
+            A time >= 0.
+
+        Returns
+        -------
+        number
+            r(x, t).
+
+        Raises
+        ------
+        ValueError
+            ``x > 0``, ``t < 0``, or either not a finite real number.
+
+        Notes
+        -----
+        Runtime complexity: that of ``segment_index``.
+
+        Examples
+        --------
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> s.r(0, 5), s.r(s.front(1), 1), s.r(s.front(3), 3), s.r(-10, 3)
         (Fraction(1, 1), Fraction(1, 3), Fraction(0, 1), Fraction(0, 1))
@@ -477,11 +857,34 @@ class PouringSolution:
         return self.r_front_region(m, x, t)
 
     def h(self, x, t):
-        """Static profile at (x, t), x <= 0, t >= 0 (eqs. 3 and 10); 0 left of the front.
+        """The static profile at (x, t) (eqs. 3 and 10); 0 left of the front.
 
-        Region m of eq. (10) is v_u (t - t_{2m+2}) < x < v_u (t - t_{2m}) (and x >= front); h is
-        continuous, so either formula is used on a region boundary.
+        Region m of eq. (10) is ``v_u (t - t_{2m+2}) < x < v_u (t - t_{2m})`` (and x >= front); h is
+        continuous, so either formula serves on a region boundary.
 
+        Parameters
+        ----------
+        x : number
+            A place <= 0.
+        t : number
+            A time >= 0.
+
+        Returns
+        -------
+        number
+            h(x, t).
+
+        Raises
+        ------
+        ValueError
+            ``x > 0``, ``t < 0``, or either not a finite real number.
+
+        Notes
+        -----
+        Runtime complexity: O(log m) exact comparisons to find the region.
+
+        Examples
+        --------
         >>> s = PouringSolution(1, 2, 1, 1)
         >>> s.h(0, s.event_time(4)) == s.wall_height(2), s.h(s.front(7), 7), s.h(-10, 7)
         (True, Fraction(0, 1), Fraction(0, 1))
@@ -498,10 +901,27 @@ class PouringSolution:
         return self.h_region(j, x, t)
 
     def slope(self, m):
-        """Eq. (12): theta = (1 - v / (m (v + v_u))) theta_f, the static slope on t_{2m-3} < t < t_{2m}.
+        """Eq. (12): the static slope ``theta = (1 - v / (m (v + v_u))) theta_f`` on t_{2m-3} < t < t_{2m}.
 
-        It is the slope of h region m - 1 of eq. (10), m >= 1 (for m = 1 on 0 < t < t_2).
+        It is the slope of region m - 1 of eq. (10) (for m = 1, on 0 < t < t_2).
 
+        Parameters
+        ----------
+        m : int
+            The layer, >= 1.
+
+        Returns
+        -------
+        number
+            The slope.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 1.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).slope(2)
         Fraction(5, 6)
         """
@@ -509,8 +929,25 @@ class PouringSolution:
         return self.theta_f - self.v * self.theta_f / (m * (self.v + self.v_u))
 
     def wall_height(self, m):
-        """Eq. (11): h(0, t_{2m}) = m (v + v_u) r0 / v_u, m >= 0.
+        """Eq. (11): the height at the wall ``h(0, t_{2m}) = m (v + v_u) r0 / v_u``.
 
+        Parameters
+        ----------
+        m : int
+            The stage, >= 0.
+
+        Returns
+        -------
+        number
+            The height.
+
+        Raises
+        ------
+        ValueError
+            ``m`` is not an int >= 0.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).wall_height(2)
         Fraction(3, 1)
         """
@@ -518,8 +955,25 @@ class PouringSolution:
         return m * (self.v + self.v_u) * self.r0 / self.v_u
 
     def mass(self, t):
-        """Total grains, integral of r + h over x <= 0: v r0 t (the flux v r0 through the wall; docs/model.md §1).
+        """The total of the grains, the integral of r + h over x <= 0: ``v r0 t`` (docs/model.md §1).
 
+        Parameters
+        ----------
+        t : number
+            A time >= 0.
+
+        Returns
+        -------
+        number
+            The mass, the flux v r0 through the wall times t.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is negative or not a finite real number.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).mass(3)
         Fraction(3, 1)
         """
@@ -529,8 +983,25 @@ class PouringSolution:
     # ------------------------------------------------------------------ long times (floats)
 
     def front_asymptotic(self, t):
-        """Long-time front x ~ -sqrt(2 v r0 t / theta_f) (the paper omits the minus sign). Returns a float.
+        """The long-time front ``x ~ -sqrt(2 v r0 t / theta_f)`` (the paper omits the minus sign; docs/model.md §7).
 
+        Parameters
+        ----------
+        t : number
+            A time >= 0.
+
+        Returns
+        -------
+        float
+            The asymptotic place of the front.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is negative or not a finite real number.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).front_asymptotic(8)
         -4.0
         """
@@ -538,8 +1009,25 @@ class PouringSolution:
         return -math.sqrt(2 * self.v * self.r0 * t / self.theta_f)
 
     def slope_deficit_asymptotic(self, t):
-        """Eq. (13): theta_f - theta ~ (v / v_u) sqrt(r0 / (2 v theta_f t)) theta_f, t > 0. Returns a float.
+        """Eq. (13): ``theta_f - theta ~ (v / v_u) sqrt(r0 / (2 v theta_f t)) theta_f`` (docs/model.md §7).
 
+        Parameters
+        ----------
+        t : number
+            A time > 0.
+
+        Returns
+        -------
+        float
+            The asymptotic deficit of the slope below repose.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is not positive, or not a finite real number.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).slope_deficit_asymptotic(2)
         0.25
         """
@@ -548,8 +1036,25 @@ class PouringSolution:
             * float(self.theta_f)
 
     def front_speed_asymptotic(self, t):
-        """Long-time front speed ~ -sqrt(v r0 / (2 theta_f t)), t > 0. Returns a float.
+        """The long-time front speed ``~ -sqrt(v r0 / (2 theta_f t))``.
 
+        Parameters
+        ----------
+        t : number
+            A time > 0.
+
+        Returns
+        -------
+        float
+            The asymptotic speed of the front.
+
+        Raises
+        ------
+        ValueError
+            ``t`` is not positive, or not a finite real number.
+
+        Examples
+        --------
         >>> PouringSolution(1, 2, 1, 1).front_speed_asymptotic(2)
         -0.5
         """
