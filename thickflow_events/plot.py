@@ -18,6 +18,8 @@ What is drawn is the engine's data, exactly, converted to float only at the last
 The paper's closed forms (``thickflow_events.analytic``) are used only for overlays that say so in
 their labels.
 
+Examples
+--------
 >>> from fractions import Fraction
 >>> import thickflow_events as tfe
 >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
@@ -70,7 +72,23 @@ _LABEL = {
 
 
 def require_matplotlib():
-    """Import matplotlib and return its ``Figure`` class; without it, ImportError saying how to install it."""
+    """Import matplotlib and return its ``Figure`` class.
+
+    Returns
+    -------
+    type
+        ``matplotlib.figure.Figure``.
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed; the message says how to install it.
+
+    Examples
+    --------
+    >>> require_matplotlib().__name__
+    'Figure'
+    """
     try:
         import matplotlib  # noqa: F401
         from matplotlib.figure import Figure
@@ -82,11 +100,29 @@ def require_matplotlib():
 # --- exact data ---------------------------------------------------------------------------------
 
 def polyline(f, a, b):
-    """The exact vertices ``(xs, ys)`` of the piecewise-linear ``f`` on ``[a, b]``, for drawing.
+    """The exact vertices of a piecewise-linear function on [a, b], for drawing.
 
     Both one-sided values appear at a jump (two vertices with the same x). No sampling: straight
-    lines between these vertices are exactly ``f``. Runtime complexity: O(n).
+    lines between these vertices are exactly ``f``.
 
+    Parameters
+    ----------
+    f : PiecewiseLinear
+        The function.
+    a, b : number
+        The interval, ``a <= b``.
+
+    Returns
+    -------
+    tuple of list
+        ``(xs, ys)``, exact for an exact function.
+
+    Notes
+    -----
+    Runtime complexity: O(n).
+
+    Examples
+    --------
     >>> from thickflow_events import PiecewiseLinear
     >>> f = PiecewiseLinear([(-2, 0), (-1, 1, 3), (0, 4)])
     >>> polyline(f, -3, 0)
@@ -114,12 +150,27 @@ def _need_history(sim, what):
 
 
 def break_paths(sim) -> list:
-    """The paths of every break so far: ``sim.break_paths()``, records with ``family``
-    ('uphill' or 'downhill'), ``t0, x0, t1, x1`` (exact end points) and ``absorbed``.
+    """The paths of every break so far, as ``sim.break_paths()`` gives them.
 
-    Needs ``history=True``. Breaks still in flight end at ``sim.time`` with ``absorbed=False``.
-    The result is sorted by (t0, x0, family).
+    Parameters
+    ----------
+    sim : Simulation
+        A run built with ``history=True``.
 
+    Returns
+    -------
+    list
+        Records with ``family`` ('uphill' or 'downhill'), ``t0, x0, t1, x1`` (the exact end points)
+        and ``absorbed``; a break still in flight ends at ``sim.time`` with ``absorbed=False``.
+        Sorted by (t0, x0, family).
+
+    Raises
+    ------
+    ValueError
+        The simulation does not keep its history.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
@@ -132,11 +183,26 @@ def break_paths(sim) -> list:
 
 
 def boundary_paths(sim) -> list:
-    """The paths of the zones' boundaries so far: ``sim.boundary_paths()``, records with ``kind``
-    ('front', 'tail' or 'wall') and ``points``, the exact ``(t, x)`` vertices of a polyline.
+    """The paths of the zones' boundaries so far, as ``sim.boundary_paths()`` gives them.
 
-    Needs ``history=True``. The result is sorted by (kind, first vertex).
+    Parameters
+    ----------
+    sim : Simulation
+        A run built with ``history=True``.
 
+    Returns
+    -------
+    list
+        Records with ``kind`` ('front', 'tail' or 'wall') and ``points``, the exact ``(t, x)``
+        vertices of a polyline. Sorted by (kind, first vertex).
+
+    Raises
+    ------
+    ValueError
+        The simulation does not keep its history.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
@@ -150,8 +216,25 @@ def boundary_paths(sim) -> list:
 
 @dataclass(frozen=True, slots=True)
 class ZonePatch:
-    """One rolling zone between two consecutive event times: the trapezoid with corners
-    ``(low0, t0), (high0, t0), (high1, t1), (low1, t1)`` (exact)."""
+    """One rolling zone between two consecutive event times, exactly.
+
+    The trapezoid with corners ``(low0, t0), (high0, t0), (high1, t1), (low1, t1)``: between events
+    every boundary moves straight.
+
+    Attributes
+    ----------
+    t0, t1 : number
+        The two event times.
+    low0, high0 : number
+        The zone's lower and upper edge at t0.
+    low1, high1 : number
+        The same at t1.
+
+    Examples
+    --------
+    >>> ZonePatch(0, 1, -1, 0, -2, 0).low1
+    -2
+    """
 
     t0: Any
     t1: Any
@@ -163,11 +246,31 @@ class ZonePatch:
 
 @dataclass(frozen=True)
 class SpaceTime:
-    """Everything a space-time diagram draws, exact: recorded by ``record_spacetime``.
+    """Everything a space-time diagram draws, exactly; recorded by ``record_spacetime``.
 
-    ``zones``: the ``ZonePatch`` trapezoids of the rolling zones from ``t_start`` to ``t_end``;
-    ``breaks``: ``break_paths``; ``boundaries``: ``boundary_paths``; ``events``: the events
-    processed while recording.
+    Attributes
+    ----------
+    model : ThickFlow
+        The run's model.
+    t_start, t_end : number
+        The time span of the recorded zones.
+    zones : list of ZonePatch
+        The trapezoids of the rolling zones from ``t_start`` to ``t_end``.
+    breaks : list
+        ``break_paths`` of the run.
+    boundaries : list
+        ``boundary_paths`` of the run.
+    events : list of Event
+        The events processed while recording.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
+    >>> rec = record_spacetime(sim, Fraction(10))
+    >>> rec.t_start, rec.t_end, len(rec.zones), [e.kind.value for e in rec.events]
+    (Fraction(0, 1), Fraction(10, 1), 2, ['front_A_to_B'])
     """
 
     model: ThickFlow
@@ -180,16 +283,41 @@ class SpaceTime:
 
 
 def record_spacetime(sim, until=None, *, events=None) -> SpaceTime:
-    """Advance ``sim`` (built with ``history=True``) and record its space-time diagram, exactly.
+    """Advance a simulation and record its space-time diagram, exactly.
 
-    Give ``until`` (a time) or ``events`` (a number of events, stopping at the last one's time;
-    events at the same time are processed together, so a tie can add a few).
-    Between consecutive events every boundary moves straight, so the rolling zones
-    ``sim.zones()`` sampled at 1/3 and 2/3 of each interval give each zone's trapezoid exactly
-    (extrapolated linearly to both ends). This is generic over whatever zones the engine reports.
-    Zones are recorded from ``sim.time`` at the call on; the breaks and boundaries cover the whole
-    history. Runtime complexity: O(E n) for E events and n live breaks.
+    Between consecutive events every boundary moves straight, so the rolling zones ``sim.zones()``
+    sampled at 1/3 and 2/3 of each interval give each zone's trapezoid exactly (extrapolated
+    linearly to both ends). This is generic over whatever zones the engine reports. Zones are
+    recorded from ``sim.time`` at the call on; the breaks and boundaries cover the whole history.
 
+    Parameters
+    ----------
+    sim : Simulation
+        A run built with ``history=True``; it is advanced.
+    until : number, optional
+        The time to record to.
+    events : int, optional
+        Instead of ``until``: a number of events, stopping at the last one's time (events at the
+        same time are processed together, so a tie can add a few).
+
+    Returns
+    -------
+    SpaceTime
+        The zones, breaks, boundaries and events.
+
+    Raises
+    ------
+    ValueError
+        Neither or both of ``until`` and ``events``, or a run without history.
+    TypeError
+        A float time in an exact run.
+
+    Notes
+    -----
+    Runtime complexity: O(E n) for E events and n live breaks.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
@@ -236,12 +364,28 @@ def record_spacetime(sim, until=None, *, events=None) -> SpaceTime:
 
 
 def stage_times(model, r0, period=1) -> list:
-    """The five times of the stages (a)-(e) of the paper's Fig. 1 for period m, from the engine.
+    """The five times of the stages (a)-(e) of the paper's Fig. 1 for one period, from the engine.
 
-    With the engine's event times t_{2m-2}, t_{2m-1}, t_{2m}, t_{2m+1} (t_0 = 0): (a) the middle
-    of (t_{2m-2}, t_{2m-1}); (b) t_{2m-1}, a stall; (c) the middle of (t_{2m-1}, t_{2m});
-    (d) t_{2m}, the uphill break at the wall; (e) the middle of (t_{2m}, t_{2m+1}).
+    With the engine's event times t_{2m-2}, t_{2m-1}, t_{2m}, t_{2m+1} (t_0 = 0): (a) the middle of
+    (t_{2m-2}, t_{2m-1}); (b) t_{2m-1}, a stall; (c) the middle of (t_{2m-1}, t_{2m}); (d) t_{2m},
+    the uphill break at the wall; (e) the middle of (t_{2m}, t_{2m+1}).
 
+    Parameters
+    ----------
+    model : ThickFlow
+        The parameters.
+    r0 : number
+        The constant inflow.
+    period : int, optional
+        The period m >= 1 (the paper shows m = 1).
+
+    Returns
+    -------
+    list
+        The five times, exact for an exact model.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> stage_times(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1)
     [Fraction(13, 3), Fraction(26, 3), Fraction(299, 30), Fraction(169, 15), Fraction(299, 15)]
@@ -279,13 +423,29 @@ def _same(a, b, exact):
 
 
 def slope_runs(model, r0, periods=6) -> tuple:
-    """The slopes of h measured from the engine's profiles, as runs ``(slope, t_start, t_end)``.
+    """The slopes of h measured from the engine's profiles, as runs.
 
-    Between consecutive events the slopes of h on the pile are constant; each interval's slopes
-    are read from ``sim.profiles()`` at its middle, and a slope present in consecutive intervals
-    is one run. Runs up to t_{2N} (N = ``periods``). Also returns the two-slope intervals
-    ``(t_start, t_end)`` where h has two slopes (t_{2m-1} < t < t_{2m} in the paper's problem).
+    Between consecutive events the slopes of h on the pile are constant; each interval's slopes are
+    read from ``sim.profiles()`` at its middle, and a slope present in consecutive intervals is one
+    run. Runs up to t_{2N} (N = ``periods``).
 
+    Parameters
+    ----------
+    model : ThickFlow
+        The parameters.
+    r0 : number
+        The constant inflow.
+    periods : int, optional
+        N, the number of periods.
+
+    Returns
+    -------
+    tuple of list
+        ``(runs, two)``: the runs ``(slope, t_start, t_end)``, and the intervals
+        ``(t_start, t_end)`` where h has two slopes (t_{2m-1} < t < t_{2m} in the paper's problem).
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> runs, two = slope_runs(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1, periods=2)
     >>> [(str(s), str(a), str(b)) for s, a, b in runs]      # eq. (12): m = 1 on (0, t_2), ...
@@ -340,19 +500,57 @@ def _f(values):
 def spacetime(source, until=None, *, events=None, ax=None, shade=True, show_breaks=True,
               show_boundaries=True, mark_events=False, transpose=False, title=None,
               figsize=(6.4, 4.8)):
-    """A space-time diagram of any run: rolling zones shaded, static regions blank, the breaks
-    and the boundaries drawn as exact straight segments. Returns the Figure.
+    """A space-time diagram of any run.
 
-    ``source`` is a ``SpaceTime`` (from ``record_spacetime``), a ``Simulation`` built with
-    ``history=True`` (recorded here with ``until`` or ``events``; it is advanced), or a callable
-    returning a fresh such Simulation. x is horizontal (the front on the left, the wall at x = 0
-    on the right) and t vertical; ``transpose=True`` swaps them.
+    Rolling zones are shaded, static regions blank, the breaks and the boundaries drawn as exact
+    straight segments. x is horizontal (the front on the left, the wall at x = 0 on the right) and t
+    vertical. Styles (and the ``gid`` of each line, for tests): uphill breaks solid (``'uphill'``),
+    downhill breaks dashed (``'downhill'``), the front thick black (``'front'``), tails dash-dot
+    (``'tail'``), the wall grey (``'wall'``); the zones are one PolyCollection (``'zones'``); with
+    ``mark_events`` the events are dots (``'events'``). Breaks of zero length (emitted at the last
+    instant) are not drawn.
 
-    Styles (and the ``gid`` of each line, for tests): uphill breaks SOLID (``'uphill'``), downhill
-    breaks DASHED (``'downhill'``), the front thick black (``'front'``), tails dash-dot
-    (``'tail'``), the wall grey (``'wall'``); the zones are one PolyCollection (``'zones'``);
-    with ``mark_events`` the events are dots (``'events'``). Breaks of zero length (emitted at
-    the last instant) are not drawn.
+    Parameters
+    ----------
+    source : SpaceTime, Simulation or callable
+        A ``SpaceTime`` (from ``record_spacetime``), a ``Simulation`` built with ``history=True``
+        (recorded here with ``until`` or ``events``; it is advanced), or a callable returning a fresh
+        such Simulation.
+    until, events : optional
+        What to record when ``source`` is not a ``SpaceTime`` (see ``record_spacetime``).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new Figure otherwise.
+    shade, show_breaks, show_boundaries, mark_events : bool, optional
+        What to draw.
+    transpose : bool, optional
+        Put t horizontal and x vertical.
+    title : str, optional
+        The axes' title.
+    figsize : tuple, optional
+        The size of a new Figure, in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed.
+
+    Notes
+    -----
+    Runtime complexity: O(E n) to record E events with n live breaks, plus the drawing.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> m = tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> fig = spacetime(lambda: tfe.Simulation(m, r0=1, history=True), until=Fraction(30), mark_events=True)
+    >>> sorted(str(a.get_gid()) for a in fig.axes[0].get_children() if a.get_gid())
+    ['downhill', 'events', 'front', 'uphill', 'uphill', 'wall', 'zones']
     """
     if isinstance(source, SpaceTime):
         if until is not None or events is not None:
@@ -429,17 +627,46 @@ def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figs
     """The paper's Fig. 2: the space-time diagram of the pouring problem, from the engine's events.
 
     Runs to t_{2N+1} (N = ``periods``; the stall x_{N+1}) and draws the front's path, the uphill
-    breaks ``x = v_u (t - t_{2m})`` as SOLID lines and the downhill breaks ``x = -v (t - t_{2m})``
-    as DASHED lines, each a straight segment between its exact end points (emission and
-    absorption events), and marks the stall points x_m = -m lambda (``gid='stalls'``).
+    breaks ``x = v_u (t - t_{2m})`` as solid lines and the downhill breaks ``x = -v (t - t_{2m})`` as
+    dashed lines, each a straight segment between its exact end points (emission and absorption
+    events), and marks the stall points ``x_m = -m lambda`` (``gid='stalls'``). The paper's caption
+    swaps the two families; its text, eq. (9) and the engine agree on the assignment drawn here
+    (docs/model.md §4).
 
-    The paper's caption swaps the two families (it writes ``x = v (t - t_{2m})`` for the solid
-    lines and ``x = -v_u (t - t_{2m})`` for the dashed ones); its text, eq. (9) and the engine
-    agree on the assignment drawn here (see ``thickflow_events.analytic``, "Slips in the paper").
+    Parameters
+    ----------
+    model : ThickFlow
+        The parameters.
+    r0 : number
+        The constant inflow.
+    periods : int, optional
+        N.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new Figure otherwise.
+    shade : bool, optional
+        Shade the rolling zone too.
+    transpose : bool, optional
+        Put t horizontal and x vertical (the front is then the "lower segmented line" of the
+        caption).
+    figsize : tuple, optional
+        The size of a new Figure, in inches.
 
-    Like the paper, x is horizontal with the front on the left; ``transpose=True`` puts t
-    horizontal and x vertical (the front is then the "lower segmented line" of the caption).
-    ``shade=True`` also shades the rolling zone. Returns the Figure.
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> fig = figure2(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1, periods=2)
+    >>> sorted({line.get_gid() for line in fig.axes[0].lines})
+    ['downhill', 'front', 'stall guide', 'stalls', 'uphill', 'wall']
     """
     if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
         raise ValueError(f"periods must be a whole number >= 1 (got {periods!r})")
@@ -474,12 +701,40 @@ def _draw_profiles(ax, r, h, a, b, *, color_r="tab:blue", color_h="tab:brown", l
 def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
     """The paper's Fig. 1: the exact profiles r and h at the five stages (a)-(e) of one period.
 
-    For period m (the paper shows m = 1): (a) t_{2m-2} < t < t_{2m-1}, (b) t = t_{2m-1} (a
-    stall), (c) t_{2m-1} < t < t_{2m} (the break of r and h moves uphill), (d) t = t_{2m} (it
-    reaches the wall), (e) t_{2m} < t < t_{2m+1} (the break of r alone moves downhill). The times
-    are the engine's own event times (``stage_times``); the profiles are ``sim.profiles()`` then,
-    drawn through their exact vertices. One panel per stage, h solid (``gid='h'``) and r dashed
-    (``gid='r'``). Returns the Figure.
+    For period m (the paper shows m = 1): (a) t_{2m-2} < t < t_{2m-1}, (b) t = t_{2m-1} (a stall),
+    (c) t_{2m-1} < t < t_{2m} (the break of r and h moves uphill), (d) t = t_{2m} (it reaches the
+    wall), (e) t_{2m} < t < t_{2m+1} (the break of r alone moves downhill). The times are the
+    engine's own event times (``stage_times``); the profiles are ``sim.profiles()`` then, drawn
+    through their exact vertices. One panel per stage, h solid (``gid='h'``) and r dashed
+    (``gid='r'``).
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The parameters.
+    r0 : number
+        The constant inflow.
+    period : int, optional
+        The period m >= 1.
+    figsize : tuple, optional
+        The size of the Figure, in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, five panels.
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> fig = figure1(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1)
+    >>> len(fig.axes), sorted({line.get_gid() for line in fig.axes[0].lines})
+    (5, ['h', 'r'])
     """
     Figure = require_matplotlib()
     times = stage_times(model, r0, period)
@@ -512,9 +767,39 @@ def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2
 
     Each horizontal line (``gid='slope'``) is one slope of h on the pile, for as long as it lasts
     (``slope_runs``: t_{2m-3} < t < t_{2m} for eq. (12)'s theta_m); the intervals where h has two
-    slopes (t_{2m-1} < t < t_{2m}) are shaded (``gid='two slopes'``). Up to t_{2N}, N =
-    ``periods``. ``asymptote=True`` overlays the paper's long-time law eq. (13), labelled as
-    such. Returns the Figure.
+    slopes (t_{2m-1} < t < t_{2m}) are shaded (``gid='two slopes'``). Up to t_{2N}, N = ``periods``.
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The parameters.
+    r0 : number
+        The constant inflow.
+    periods : int, optional
+        N.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new Figure otherwise.
+    asymptote : bool, optional
+        Overlay the paper's long-time law, eq. (13), labelled as such.
+    figsize : tuple, optional
+        The size of a new Figure, in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> fig = figure3(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1, periods=2)
+    >>> sorted({str(a.get_gid()) for a in fig.axes[0].get_children() if a.get_gid()})
+    ['slope', 'two slopes']
     """
     fig, ax = _axes(ax, figsize)
     runs, two = slope_runs(model, r0, periods)
@@ -543,12 +828,43 @@ def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2
 
 
 def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
-    """Draw r and h of ``sim`` at the chosen times (advancing it through them in order).
+    """Draw r and h of a simulation at chosen times, advancing it through them in order.
 
-    ``times`` are >= ``sim.time`` (exact in an exact run). Two panels, h on top and r below, one
-    line per time coloured along viridis (``gid='h'`` and ``gid='r'``), through the exact vertices
-    of ``sim.profiles()``, on x from a little left of the lowest breakpoint to the wall. ``axes``
-    may be a pair of Axes to draw into. Returns the Figure.
+    Two panels, h on top and r below, one line per time coloured along viridis (``gid='h'`` and
+    ``gid='r'``), through the exact vertices of ``sim.profiles()``, on x from a little left of the
+    lowest breakpoint to the wall.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run; it is advanced to the largest time.
+    times : iterable of number
+        Times ``>= sim.time`` (exact in an exact run).
+    axes : pair of matplotlib.axes.Axes, optional
+        Axes to draw into; a new Figure otherwise.
+    figsize : tuple, optional
+        The size of a new Figure, in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed.
+    TypeError, ValueError
+        A float time in an exact run, or a time before ``sim.time``.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> fig = profiles_at(sim, [Fraction(5), Fraction(10)])
+    >>> len(fig.axes), [line.get_gid() for line in fig.axes[0].lines], sim.time
+    (2, ['h', 'h'], Fraction(10, 1))
     """
     Figure = require_matplotlib()
     from matplotlib import colormaps
@@ -590,11 +906,44 @@ def layers_figure(model, r0, periods=6, *, times=None, ax=None, cmap="viridis", 
     """The pile's internal layers: the isochrones h(., t_k) inside the final pile, by deposition time.
 
     By default the times are the engine's stall times t_1, t_3, ..., t_{2N+1} (N = ``periods``):
-    each isochrone then ends on the floor at a stall position -m lambda, so the layers have width
-    lambda. The grains between two isochrones (``stratigraphy``) are filled with the colour of
-    their deposition time (``gid='layer'``, a colour bar gives the scale), the isochrones are
-    drawn as thin lines (``gid='isochrone'``) and the final pile's surface thick
-    (``gid='surface'``). ``times`` replaces the default times. Returns the Figure.
+    each isochrone then ends on the floor at a stall position ``-m lambda``, so the layers have
+    width lambda. The grains between two isochrones (``stratigraphy``) are filled with the colour of
+    their deposition time (``gid='layer'``, a colour bar gives the scale), the isochrones are drawn
+    as thin lines (``gid='isochrone'``) and the final pile's surface thick (``gid='surface'``).
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The parameters.
+    r0 : number
+        The constant inflow.
+    periods : int, optional
+        N.
+    times : iterable of number, optional
+        Replaces the default times.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new Figure otherwise.
+    cmap : str, optional
+        The colour map of the deposition times.
+    figsize : tuple, optional
+        The size of a new Figure, in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (the pile, and its colour bar).
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> fig = layers_figure(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1, periods=2)
+    >>> sorted({str(a.get_gid()) for a in fig.axes[0].get_children() if a.get_gid()})
+    ['isochrone', 'layer', 'layer width', 'surface']
     """
     fig, ax = _axes(ax, figsize)
     from matplotlib import colormaps
@@ -645,8 +994,33 @@ def layers_figure(model, r0, periods=6, *, times=None, ax=None, cmap="viridis", 
 
 
 def save(fig, path) -> str:
-    """Save ``fig`` as PNG or SVG, chosen by the suffix of ``path`` (anything else: ValueError).
+    """Save a figure as PNG or SVG, chosen by the suffix of the path.
 
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike
+        Where to write it; it must end in ``.png`` or ``.svg``.
+
+    Returns
+    -------
+    str
+        The path written.
+
+    Raises
+    ------
+    ValueError
+        Any other suffix.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from fractions import Fraction
+    >>> fig = figure3(ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), 1, periods=1)
+    >>> path = save(fig, os.path.join(tempfile.mkdtemp(), "fig3.svg"))
+    >>> os.path.getsize(path) > 0
+    True
     >>> save(None, "figure.pdf")
     Traceback (most recent call last):
     ...
