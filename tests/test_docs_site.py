@@ -110,3 +110,43 @@ def test_the_site_builds_with_warnings_as_errors(tmp_path):
         assert re.search(rf'id="thickflow_events(\.\w+)*\.{name}"', api), name
     assert "usage: thickflow run" in (site / "cli" / "index.html").read_text(encoding="utf-8")
     assert "<img" in (site / "notebooks" / "04-grid-convergence" / "index.html").read_text(encoding="utf-8")
+
+
+# -- the README's table of public names ---------------------------------------------------------
+
+def _readme_row(start):
+    """The first cell of the README's API table that starts with ``start``."""
+    for line in (ROOT / "README.md").read_text(encoding="utf-8").splitlines():
+        cell = line.split(" | ")[0].lstrip("| ").strip()
+        if cell.startswith(start):
+            return line
+    raise AssertionError(f"no README table row starts with {start}")
+
+
+def _keywords_missing(row, func):
+    import inspect
+
+    names = [p for p in inspect.signature(func).parameters if p not in ("self", "sim", "grid", "model")]
+    return [p for p in names if not re.search(rf"\b{p}\b", row.split(" | ")[0])]
+
+
+@pytest.mark.parametrize("start, name", [("`tfe.sweep(", "sweep"), ("`tfe.record(", "record"),
+                                         ("`ThickFlow(v", "ThickFlow"), ("`Simulation(", "Simulation")])
+def test_the_readme_signatures_name_every_parameter(start, name):
+    """The README's API table names every parameter of sweep, record, ThickFlow and Simulation."""
+    assert _keywords_missing(_readme_row(start), getattr(thickflow_events, name)) == []
+
+
+def test_the_readme_lists_the_members_of_piecewise_linear():
+    """The README's row for PiecewiseLinear names every public member, and its operators."""
+    row = _readme_row("`PiecewiseLinear`")
+    members = [n for n in dir(thickflow_events.PiecewiseLinear) if not n.startswith("_")
+               and n not in ("constant_left", "constant_right", "is_exact")]
+    assert [m for m in members if f"`{m}`" not in row] == []
+    assert all(f"`{op}`" in row for op in "+-*")
+
+
+def test_a_parameter_missing_from_the_readme_is_detected():
+    """Negative control: a row without ``on_error`` is reported for sweep."""
+    row = _readme_row("`tfe.sweep(").replace("on_error", "")
+    assert _keywords_missing(row, thickflow_events.sweep) == ["on_error"]
