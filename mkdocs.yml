@@ -2,6 +2,11 @@ site_name: thickflow_events
 site_description: Exact event-driven solutions of the thick-flow sandpile equations, with no grid
 docs_dir: docs
 strict: true
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
 exclude_docs: |
   /hooks.py
   __pycache__/
