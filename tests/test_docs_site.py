@@ -150,3 +150,31 @@ def test_a_parameter_missing_from_the_readme_is_detected():
     """Negative control: a row without ``on_error`` is reported for sweep."""
     row = _readme_row("`tfe.sweep(").replace("on_error", "")
     assert _keywords_missing(row, thickflow_events.sweep) == ["on_error"]
+
+
+# -- the examples of the pages run ----------------------------------------------------------------
+
+CODE = re.compile(r"^```python\n(.*?)^```", re.M | re.S)
+PAGES_WITH_CODE = ["index.md", "getting-started.md", "concepts.md"]
+
+
+def code_blocks(text):
+    """The ```python blocks of a Markdown page."""
+    return CODE.findall(text)
+
+
+@pytest.mark.parametrize("page", PAGES_WITH_CODE)
+def test_the_examples_of_the_pages_run(page, capsys):
+    """Every Python example of the page runs without an error."""
+    blocks = code_blocks((DOCS / page).read_text(encoding="utf-8"))
+    assert blocks, f"{page} has no Python example"
+    for block in blocks:
+        exec(compile(block, f"docs/{page}", "exec"), {})
+
+
+def test_a_broken_example_is_detected():
+    """Negative control: the block parser finds a block, and a failing one raises."""
+    blocks = code_blocks("text\n```python\nraise ValueError('broken')\n```\n")
+    assert len(blocks) == 1
+    with pytest.raises(ValueError):
+        exec(compile(blocks[0], "page", "exec"), {})
