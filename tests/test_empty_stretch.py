@@ -1,4 +1,4 @@
-"""An edge with r = 0 and r_x = 0 beside it: nothing rolls on that stretch, so it is static at once (docs: MODEL.md 3.3)."""
+"""An edge with r = 0 and r_x = 0 beside it: nothing rolls on that stretch, so it is static at once (docs: docs/model.md §3.3)."""
 
 from fractions import Fraction as F
 

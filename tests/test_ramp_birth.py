@@ -1,4 +1,4 @@
-"""A zone born at the wall by an inflow that ramps up from 0 (docs: MODEL.md 3.3)."""
+"""A zone born at the wall by an inflow that ramps up from 0 (docs: docs/model.md §3.3)."""
 
 import math
 from fractions import Fraction as F

@@ -129,7 +129,7 @@ def test_detachment_splits_a_zone_in_two():
 
 
 def test_ramp_from_zero_after_a_stop_starts_a_new_zone():
-    """An inflow that ramps up continuously from 0 after a stop starts a zone at the wall, with a regime-B front (MODEL.md 3.3)."""
+    """An inflow that ramps up continuously from 0 after a stop starts a zone at the wall, with a regime-B front (docs/model.md §3.3)."""
     sim = tfe.Simulation(M, inflow=[(0, 1), (5, 1), (5, 0), (10, 0), (20, 1)])
     events = sim.run_until(F(12))
     born = [e for e in events if e.kind is tfe.EventKind.POURING_STARTED]

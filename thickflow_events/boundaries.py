@@ -8,7 +8,7 @@ from ``laws.py``; motion (x = x0 + s (t - t0), meeting times) from ``kinematics.
 =========================  ====================  ================================================
 kind                       owner                 what happens
 =========================  ====================  ================================================
-``zone_frozen``            ``Zone``              the two edges of a zone meet (MODEL.md 3.3)
+``zone_frozen``            ``Zone``              the two edges of a zone meet (docs/model.md §3.3)
 ``pouring_stopped``        ``InflowSchedule``    r0 reaches 0: the wall's zone gets a tail (3.3)
 ``pouring_started``        ``InflowSchedule``    r0 jumps up from 0: a zone is born at the wall
 ``inflow_change``          ``InflowSchedule``    r0 jumps or changes slope: the wall emits (3.1)
@@ -112,7 +112,7 @@ def _stretch_end(state, z, end, t):
 
 def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     """True when nothing rolls on the end segment beside an edge with r = 0 (a regime-B front or
-    tail), so that r = 0 all along it (MODEL.md 3.3): r_x, with these offsets, is 0. Grains roll
+    tail), so that r = 0 all along it (docs/model.md §3.3): r_x, with these offsets, is 0. Grains roll
     there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail). In
     float mode a computed r_x that does not rise counts as 0 when r along the segment stays within
     the rounding of r at height h (beyond that, the edge's law refuses the state)."""
@@ -136,7 +136,7 @@ def _carries_step(state, up, end):
 def _refuse_step(state, z, end, where):
     if _carries_step(state, z.up, end):
         raise UnsupportedRegimeError(
-            law=f"{where} (MODEL.md 3.3, 3.5)",
+            law=f"{where} (docs/model.md §3.3, §3.5)",
             detail="a step in h reflected by the closed wall reaches it; the laws cover continuous h there")
 
 
@@ -215,13 +215,13 @@ class Boundary:
 
 
 class InflowWall(Boundary):
-    """The inflow wall at x = 0, where r(0, t) = r0(t) (MODEL.md 3.1). It emits downhill slopes."""
+    """The inflow wall at x = 0, where r(0, t) = r0(t) (docs/model.md §3.1). It emits downhill slopes."""
 
     __slots__ = ()
     path_kind = "wall"
 
     def emit(self, state, t, jump=False):
-        """Read the arriving uphill slope and emit the downhill slope of the wall law (MODEL.md 3.1).
+        """Read the arriving uphill slope and emit the downhill slope of the wall law (docs/model.md §3.1).
 
         Returns ``(emitted, touched)``: the emitted slope when it changed (a new downhill break),
         else None, and the owners whose certificates that changed.
@@ -260,7 +260,7 @@ class InflowWall(Boundary):
     def refuse_freezing(self, state, t) -> None:
         r0 = state.inflow.right(t)
         if state.policy.positive(r0, "r"):
-            raise UnsupportedRegimeError(law="zone at the inflow wall (MODEL.md 3.1)",
+            raise UnsupportedRegimeError(law="zone at the inflow wall (docs/model.md §3.1)",
                                          detail=f"a front reached the wall while r0 = {r0} > 0")
 
     def detach_from_zone(self, state, t) -> None:
@@ -272,7 +272,7 @@ class InflowWall(Boundary):
 
 
 class Front(Boundary):
-    """The downhill edge of a zone, in regime A, B or retreating (MODEL.md 3.2).
+    """The downhill edge of a zone, in regime A, B or retreating (docs/model.md §3.2).
 
     ``ahead`` is the static slope its motion was set with (None while it retreats).
     """
@@ -286,7 +286,7 @@ class Front(Boundary):
         self.ahead = None
 
     def settle(self, state, t):
-        """Set the motion from the regime and what arrives; emit what the law gives (MODEL.md 3.2).
+        """Set the motion from the regime and what arrives; emit what the law gives (docs/model.md §3.2).
 
         Returns ``(emitted, touched)``: the uphill slope emitted when it changed, else None, and
         the owners whose certificates may have changed.
@@ -311,7 +311,7 @@ class Front(Boundary):
             if state.policy.same(x, z.upper.x(t), "x"):
                 if state.is_wall(z.upper):
                     raise UnsupportedRegimeError(
-                        law="front (MODEL.md 3.2, 3.3)",
+                        law="front (docs/model.md §3.2, §3.3)",
                         detail="r = 0 all along the zone while the inflow wall still pours; the laws "
                                "cover a zone that empties from a tail")
                 self.anchor(x, t, z.upper.speed)        # nothing rolls: the zone freezes now
@@ -327,7 +327,7 @@ class Front(Boundary):
             return emitted, touched
         if g_val - h > state.r_slack(h, t):
             raise UnsupportedRegimeError(
-                law="front (MODEL.md 3.2)",
+                law="front (docs/model.md §3.2)",
                 detail=f"the front reaches a cliff: the static ground ahead stands {g_val - h} above the zone; "
                        f"the laws cover a front over continuous ground")
         self.ahead = g_slope
@@ -413,7 +413,7 @@ class Front(Boundary):
         return best
 
     def fire(self, state, kind, t):
-        """Handle the front's event of ``kind`` (MODEL.md 3.2, 3.5)."""
+        """Handle the front's event of ``kind`` (docs/model.md §3.2, §3.5)."""
         z = self.zone
         x = self.x(t)
         if kind is K.DOWNHILL_AT_FRONT:
@@ -451,7 +451,7 @@ class Front(Boundary):
 
 
 class Tail(Boundary):
-    """The uphill edge of a zone once the pouring has stopped, in regime A or B (MODEL.md 3.3)."""
+    """The uphill edge of a zone once the pouring has stopped, in regime A or B (docs/model.md §3.3)."""
 
     __slots__ = ("regime",)
     path_kind = "tail"
@@ -461,7 +461,7 @@ class Tail(Boundary):
         self.regime = regime
 
     def settle(self, state, t):
-        """Set the tail's motion from its regime and what arrives (MODEL.md 3.3); return the touched owners.
+        """Set the tail's motion from its regime and what arrives (docs/model.md §3.3); return the touched owners.
 
         The front of the zone above reads this tail's trail as its ground, so it is touched too.
         """
@@ -542,7 +542,7 @@ class Tail(Boundary):
         return best
 
     def fire(self, state, kind, t):
-        """Handle the tail's event of ``kind`` (MODEL.md 3.3)."""
+        """Handle the tail's event of ``kind`` (docs/model.md §3.3)."""
         z = self.zone
         x = self.x(t)
         if kind is K.UPHILL_AT_TAIL:
@@ -570,7 +570,7 @@ class Tail(Boundary):
 
 
 class _FarBoundary(Boundary):
-    """A far boundary at x = ``at`` (MODEL.md 3.5): one object for the run, the lower edge of the
+    """A far boundary at x = ``at`` (docs/model.md §3.5): one object for the run, the lower edge of the
     lowest zone whenever a zone reaches it."""
 
     __slots__ = ("at", "height")
@@ -630,7 +630,7 @@ class _FarBoundary(Boundary):
 
 
 class OpenEdgeBoundary(_FarBoundary):
-    """The open edge of a table: grains fall off, the static height stays fixed (MODEL.md 3.5).
+    """The open edge of a table: grains fall off, the static height stays fixed (docs/model.md §3.5).
 
     It banks the mass spilled: ``done`` up to ``since``, and r at the edge at ``since``.
     """
@@ -679,7 +679,7 @@ class OpenEdgeBoundary(_FarBoundary):
         return laws.edge_flux(state.model, self.edge_r(state, t))
 
     def steady_certificate(self, state, t):
-        """The steady state, once the zone spans the table with the steady slopes and no breaks (MODEL.md 3.5)."""
+        """The steady state, once the zone spans the table with the steady slopes and no breaks (docs/model.md §3.5)."""
         z = self.zone
         times = state.inflow.breakpoints
         if (self.steady or z.up.breaks or z.down.breaks or not state.is_wall(z.upper)
@@ -700,7 +700,7 @@ class OpenEdgeBoundary(_FarBoundary):
 
 
 class ClosedWallBoundary(_FarBoundary):
-    """The closed wall of a cell: no flux passes, r = 0 there (MODEL.md 3.5)."""
+    """The closed wall of a cell: no flux passes, r = 0 there (docs/model.md §3.5)."""
 
     __slots__ = ()
     path_kind = "closed"
@@ -709,7 +709,7 @@ class ClosedWallBoundary(_FarBoundary):
 
     def settle(self, state, t):
         """Emit what keeps r = 0 at the wall; or, when that law fails, let the zone detach from the
-        wall as a retreating front (MODEL.md 3.5, 3.2). Returns ``(emitted, touched, gone)``."""
+        wall as a retreating front (docs/model.md §3.5, §3.2). Returns ``(emitted, touched, gone)``."""
         m = state.model
         z = self.zone
         R, R_x, E = z.R_at(m, self.at, t, 0), z.down.slope(0), z.down.offset(0)
@@ -717,7 +717,7 @@ class ClosedWallBoundary(_FarBoundary):
             _, h, _, _, r = z.edge_state(m, 0, t)
             if state.policy.positive(r, "r", h):
                 raise UnsupportedRegimeError(
-                    law="closed wall (MODEL.md 3.5)", x=self.at,
+                    law="closed wall (docs/model.md §3.5)", x=self.at,
                     detail=f"a jump r- = {r} arrives while R_x = {R_x} < k theta_f: the step it reflects "
                            f"would leave the wall as a retreating front carrying a jump of h, which the "
                            f"laws do not cover")
@@ -739,7 +739,7 @@ class ClosedWallBoundary(_FarBoundary):
 
 
 class InflowSchedule:
-    """The pouring schedule r0(t): it owns the events at its breakpoints (MODEL.md 3.1, 3.3)."""
+    """The pouring schedule r0(t): it owns the events at its breakpoints (docs/model.md §3.1, §3.3)."""
 
     __slots__ = ("version", "doubt", "done")
 
@@ -787,7 +787,7 @@ class InflowSchedule:
                 return stopped
             # r0 reaches 0 (by a jump or a ramp) and ramps up at once: the grains that leave the
             # wall at this instant carry r = 0, so the zone ends there with a tail, and a new zone
-            # is born by the ramp (MODEL.md 3.3)
+            # is born by the ramp (docs/model.md §3.3)
             emitted, more = self.birth(state, t)
             return Fired(K.POURING_STOPPED, state.model.zero, emitted, stopped.touched + more)
         if (after > 0 and before == 0) or ramps_up:
@@ -796,7 +796,7 @@ class InflowSchedule:
         return Fired(None, touched=touched)
 
     def _stop(self, state, z, t, jump, touched):
-        """The pouring stops: the zone at the wall gets a tail at x = 0 (MODEL.md 3.3)."""
+        """The pouring stops: the zone at the wall gets a tail at x = 0 (docs/model.md §3.3)."""
         zero = state.model.zero
         wall = state.wall
         tail = Tail(Regime.A if jump else Regime.B, zero, t, zero, state.paths.track)
@@ -805,7 +805,7 @@ class InflowSchedule:
         return Fired(K.POURING_STOPPED, zero, None, touched + tail.settle(state, t), gone=(wall,))
 
     def birth(self, state, t):
-        """A zone is born at the wall, and the wall emits for the first time (MODEL.md 3.1, 3.2, 3.3).
+        """A zone is born at the wall, and the wall emits for the first time (docs/model.md §3.1, §3.2, §3.3).
 
         A jump of r0 gives a regime-A front at -v. An inflow that ramps up from 0 gives a regime-B
         front at the speed of the self-similar birth (``laws.ramp_birth_front_speed``). Returns

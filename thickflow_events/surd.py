@@ -1,7 +1,7 @@
 """Exact numbers of one quadratic field: ``a + b sqrt(d)`` with a, b rational and d a fixed non-square.
 
-An exact run whose laws need one square root (the speed of a zone born by a ramp from 0, MODEL.md
-3.3) stays exact: every later law is rational in its inputs, so every number of the run lies in
+An exact run whose laws need one square root (the speed of a zone born by a ramp from 0, docs/model.md
+§3.3) stays exact: every later law is rational in its inputs, so every number of the run lies in
 Q(sqrt(d)). ``QuadraticSurd`` is that number. Its arithmetic and comparisons are exact (the sign
 of ``a + b sqrt(d)`` is decided from ``a^2`` against ``b^2 d``), a result whose surd part vanishes
 is the plain rational, and mixing two different fields raises ``UnsupportedRegimeError``: a run
@@ -52,7 +52,7 @@ class QuadraticSurd:
         if isinstance(other, QuadraticSurd):
             if other.d != self.d:
                 raise UnsupportedRegimeError(
-                    law="exact arithmetic (MODEL.md 3.6)",
+                    law="exact arithmetic (docs/model.md §3.6)",
                     detail=f"this run needs two independent square roots, sqrt({self.d}) and sqrt({other.d}); "
                            f"an exact run holds one: run this scenario in float mode")
             return other.a, other.b
