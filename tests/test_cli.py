@@ -23,9 +23,13 @@ def test_run_prints_twenty_exact_events_and_the_summary(capsys):
     rows = [line for line in out.splitlines() if line.strip()[:1].isdigit() and "_" in line]
     assert len(rows) == 20
     assert "26/3" in rows[0] and "-13/5" in rows[0]
-    assert "lambda (spacing of the stalls): 13/5" in out
-    assert "stall positions x_m: -13/5, -26/5, -39/5, -52/5, -13," in out
-    assert "against eq. (12): 10 of 10 equal" in out and "differs" not in out
+    assert "events 1 to 20 (20 in this run): uphill_at_wall 10, downhill_at_front 9, front_A_to_B 1" in out
+    assert "the layer width x_{m-1} - x_m, the spacing of consecutive stalls, against lambda" in out
+    assert ": 10 of 10 equal; the first and the last 3:" in out
+    assert "m = 1: -13/5   formula: -13/5   equal" in out and "m = 10: -26   formula: -26   equal" in out
+    assert "against eq. (12) for m + 1: 10 of 10 equal" in out and "differs" not in out
+    # v r0 t_20 = 3/10 * 55 * 169/15 (eq. 7: t_2m = m (m + 1) / 2 * tau)
+    assert "mass balance, mass + outflow 1859/10 against initial mass + inflow 1859/10: equal" in out
 
 
 def test_run_json_is_exact(capsys):
@@ -34,6 +38,9 @@ def test_run_json_is_exact(capsys):
     data = json.loads(out)
     assert code == 0 and [e["time"] for e in data["events"]] == ["26/3", "169/15", "143/5", "169/5"]
     assert data["summary"]["lambda_formula"] == "13/5"
+    widths = data["summary"]["paper"]["layer_width"]
+    assert widths["count"] == widths["equal"] == 2 and widths["rows"][1] == {"m": 2, "measured": "13/5",
+                                                                              "formula": "13/5"}
 
 
 def test_run_float_mode(capsys):
@@ -80,7 +87,7 @@ def test_figure_writes_svg_by_suffix(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv,word", [
-    (["figure", "2", "-o", "fig.pdf"], "-o"),
+    (["figure", "2", "-o", "fig.jpg"], "-o"),
     (["figure", "2"], "-o"),
     (["figure", "4", "-o", "fig.png"], "which"),
     (["figure", "2", "-o", "fig.png", "--v", "-1"], "v"),
@@ -201,9 +208,11 @@ def test_resume_refuses_model_flags(tmp_path, capsys):
 
 
 def test_long_run_table_shows_both_ends_and_stays_quiet_off_a_terminal(capsys):
-    """A long run prints its first and last events and, with stderr not a terminal, no progress bar."""
+    """A long run prints its first and last events, says how many it left out, and, with stderr not a
+    terminal, no progress bar."""
     code, out, err = run(capsys, "run", "--float", "--events", "5000")
-    assert code == 0 and "... 4960 more events ..." in out and "5000 events;" in out
+    assert code == 0 and "... 4960 events left out of this table (--format csv or json writes them all) ..." in out
+    assert "events 1 to 5000 (5000 in this run)" in out
     assert err == ""
 
 

@@ -11,14 +11,35 @@ The physics lives in ``thickflow_events.laws``; the paper's closed forms, used o
 by the tests, in ``thickflow_events.analytic``.
 """
 
-from .engine import Simulation
+from typing import TYPE_CHECKING, Any
+
 from .events import Event, EventKind
 from .errors import UnsupportedRegimeError
 from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
 from .observe import record
-from .piecewise import PiecewiseLinear
 from .sweep import sweep
+
+if TYPE_CHECKING:
+    from .engine import Simulation
+    from .piecewise import PiecewiseLinear
+
+# The engine and PiecewiseLinear import numpy; they load on first use, so that the command line
+# (``thickflow --help``) starts without it.
+_LAZY = {"Simulation": ".engine", "PiecewiseLinear": ".piecewise"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list:
+    return sorted(set(globals()) | set(_LAZY))
 
 __all__ = [
     "ThickFlow",

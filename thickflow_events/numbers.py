@@ -45,6 +45,10 @@ def kind_of(value, name: str) -> str:
 
 
 def _float_fix(value) -> str:
+    """The exact value to pass instead of a float: ``Fraction('2.5')``; for NaN or an infinity,
+    which no rational equals, a finite value."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "a finite int or Fraction (no rational is nan or infinite)"
     return f"Fraction({repr(str(value))})"
 
 

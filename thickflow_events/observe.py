@@ -3,38 +3,55 @@
 ``record(sim, events=N, every=k)`` or ``record(sim, until=T, per_decade=d)`` advances ``sim`` and
 samples, after the chosen events, the observables named in ``observables`` (see ``OBSERVABLES``).
 It returns a dict of numpy arrays, one per observable: object arrays of exact Fractions in an exact
-run, float64 arrays in a float run. Memory grows with the number of samples only.
+run, float64 arrays in a float run; ``index`` (the event count) is always int64. Memory grows with
+the number of samples only.
+
+As pandas DataFrames (pandas is not a dependency; ``pip install pandas``):
+
+- ``to_frame(record(...))``: float64 columns (exact Fractions converted), ``index`` int64;
+  ``to_frame(..., fractions="object")`` keeps the Fractions as Python objects.
+- ``read_events("events.csv")`` reads an export of ``thickflow run --format csv`` or ``json``
+  the same way: ``n`` int64, ``kind`` a string, the numbers float64 or, with
+  ``fractions="object"``, exact Fractions (the files hold them as ``p/q``).
 """
 
 from __future__ import annotations
 
+import json
 import math
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy
+    import pandas
 
-__all__ = ["record", "OBSERVABLES"]
+    from .engine import Simulation
+    from .events import Event
+
+__all__ = ["record", "OBSERVABLES", "to_frame", "read_events"]
 
 
-def _front(sim):
+def _front(sim: Simulation) -> Any:
     return sim.front
 
 
-def _h_wall(sim):
+def _h_wall(sim: Simulation) -> Any:
     return sim.h(sim.model.zero)
 
 
-def _slope_wall(sim):
+def _slope_wall(sim: Simulation) -> Any:
     """Slope of h at the wall (its left side)."""
     return sim.profiles()[1].slope(sim.model.zero, side="left")
 
 
-def _slope_front(sim):
+def _slope_front(sim: Simulation) -> Any:
     """Slope of h just behind the lowest front (None when nothing rolls)."""
     x = sim.front
     return None if x is None else sim.profiles()[1].slope(x, side="right")
 
 
-OBSERVABLES = {
+OBSERVABLES: dict[str, Callable[[Simulation], Any]] = {
     "index": lambda sim: sim.event_count,
     "time": lambda sim: sim.time,
     "front": _front,
@@ -45,13 +62,13 @@ OBSERVABLES = {
 }
 
 
-def _sampler(every, per_decade):
+def _sampler(every: int, per_decade: int | None) -> Callable[[int], bool]:
     if per_decade is None:
         return lambda n: n % every == 0
     step = 10 ** (1 / per_decade)
     state = {"next": 1.0}
 
-    def due(n):
+    def due(n: int) -> bool:
         if n >= state["next"]:
             while state["next"] <= n:
                 state["next"] = max(state["next"] * step, math.floor(state["next"]) + 1)
@@ -60,8 +77,10 @@ def _sampler(every, per_decade):
     return due
 
 
-def record(sim, *, until=None, events=None, every=1, per_decade=None,
-           observables=("index", "time", "front", "h_wall", "slope_wall", "mass"), observer=None):
+def record(sim: Simulation, *, until: Any = None, events: int | None = None, every: int = 1,
+           per_decade: int | None = None,
+           observables: Iterable[str] = ("index", "time", "front", "h_wall", "slope_wall", "mass"),
+           observer: Callable[[Simulation, Event | None], Any] | None = None) -> dict[str, numpy.ndarray]:
     """Advance ``sim`` and return sampled observables as numpy arrays.
 
     Give ``events=N`` (run N more events) or ``until=T`` (run to time T, sampling the end too).
@@ -73,11 +92,15 @@ def record(sim, *, until=None, events=None, every=1, per_decade=None,
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
     >>> out = record(sim, events=8, every=4, observables=("index", "time", "h_wall"))
-    >>> list(out["index"]), list(out["time"]), list(out["h_wall"])
+    >>> out["index"].tolist(), list(out["time"]), list(out["h_wall"])
     ([4, 8], [Fraction(169, 5), Fraction(338, 3)], [Fraction(13, 5), Fraction(26, 5)])
+
+    ``to_frame(out)`` makes it a pandas DataFrame.
 
     Runtime complexity: the run's events, plus O(n) per sample for the profile observables.
     """
+    import numpy as np
+    observables = tuple(observables)
     if (until is None) == (events is None):
         raise ValueError("give exactly one of events=N or until=T")
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
@@ -94,9 +117,9 @@ def record(sim, *, until=None, events=None, every=1, per_decade=None,
     if limit is not None and limit < sim.time:
         raise ValueError(f"until ({limit}) is before the current time ({sim.time})")
     due = _sampler(every, per_decade)
-    columns = {name: [] for name in observables}
+    columns: dict[str, list[Any]] = {name: [] for name in observables}
 
-    def sample(ev):
+    def sample(ev: Event | None) -> None:
         for name in observables:
             columns[name].append(OBSERVABLES[name](sim))
         if observer is not None:
@@ -118,5 +141,100 @@ def record(sim, *, until=None, events=None, every=1, per_decade=None,
         sim.run_until(limit)
         sample(None)
     dtype = object if sim.exact else float
-    return {name: np.array([np.nan if v is None and not sim.exact else v for v in vals], dtype=dtype)
+    return {name: (np.array(vals, dtype=np.int64) if name == "index" else
+                   np.array([np.nan if v is None and not sim.exact else v for v in vals], dtype=dtype))
             for name, vals in columns.items()}
+
+
+_FRACTIONS = ("float", "object")
+
+
+def _check_fractions(fractions: str) -> None:
+    if fractions not in _FRACTIONS:
+        raise ValueError(f"fractions must be 'float' (float64 columns) or 'object' (exact Fractions kept as "
+                         f"Python objects) (got {fractions!r})")
+
+
+def _pandas() -> Any:
+    try:
+        import pandas
+    except ImportError:
+        raise ImportError("a DataFrame needs pandas; install it with: pip install pandas") from None
+    return pandas
+
+
+def _as_float(value: Any) -> float:
+    return math.nan if value is None else float(value)
+
+
+def to_frame(data: Mapping[str, Any], *, fractions: str = "float") -> pandas.DataFrame:
+    """The output of ``record`` (or any mapping of equal-length columns) as a pandas DataFrame.
+
+    ``fractions="float"`` (the default) gives float64 columns, exact Fractions converted and None as
+    NaN; ``fractions="object"`` keeps the Fractions as Python objects (exact, slower). ``index`` and
+    ``n`` (event counts) are int64 either way.
+
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> df = to_frame(record(sim, events=4, every=2, observables=("index", "time")))
+    >>> [str(t) for t in df.dtypes], df["time"].tolist()
+    (['int64', 'float64'], [11.266666666666667, 33.8])
+    >>> to_frame({"time": [Fraction(1, 3)]}, fractions="object")["time"][0]
+    Fraction(1, 3)
+    """
+    _check_fractions(fractions)
+    pd = _pandas()
+    import numpy as np
+    columns: dict[str, Any] = {}
+    for name, values in data.items():
+        values = list(values)
+        if name in ("index", "n"):
+            columns[name] = np.array(values, dtype=np.int64)
+        elif fractions == "object" and any(isinstance(v, Fraction) for v in values):
+            columns[name] = np.array(values, dtype=object)
+        elif all(v is None or isinstance(v, (int, float, Fraction, np.number)) for v in values):
+            columns[name] = np.array([_as_float(v) for v in values], dtype=np.float64)
+        else:
+            columns[name] = values
+    return pd.DataFrame(columns)
+
+
+def _cell(text: str, fractions: str) -> Any:
+    if text in ("", None):
+        return None if fractions == "object" else math.nan
+    if fractions == "object" and "." not in text and "e" not in text.lower():
+        return Fraction(text)
+    if "/" in text:
+        return float(Fraction(text))
+    return float(text)
+
+
+def read_events(path: str, *, fractions: str = "float") -> pandas.DataFrame:
+    """An export of ``thickflow run --format csv`` or ``--format json`` as a pandas DataFrame.
+
+    Columns ``n`` (int64), ``kind`` (str), ``time``, ``x``, ``emitted``, ``front_speed``: float64
+    by default, or exact ``Fraction`` objects with ``fractions="object"`` (an exact run's file holds
+    them as ``p/q``; an empty cell or null is None). The format is read from the file's content.
+    """
+    _check_fractions(fractions)
+    _pandas()
+    import csv
+    with open(path, encoding="utf-8", newline="") as fh:
+        text = fh.read()
+    if text.lstrip().startswith("{"):
+        events = json.loads(text)["events"]
+        rows = [{k: (v if k in ("n", "kind") or v is None or isinstance(v, str) else repr(v))
+                 for k, v in e.items()} for e in events]
+        rows = [{k: ("" if v is None else str(v)) if k not in ("n", "kind") else v for k, v in r.items()}
+                for r in rows]
+    else:
+        rows = list(csv.DictReader(text.splitlines()))
+    names = ["n", "kind", "time", "x", "emitted", "front_speed"]
+    data: dict[str, list[Any]] = {name: [] for name in names}
+    for row in rows:
+        data["n"].append(int(row["n"]))
+        data["kind"].append(str(row["kind"]))
+        for name in names[2:]:
+            data[name].append(_cell(row[name], fractions))
+    return to_frame(data, fractions=fractions)

@@ -28,10 +28,15 @@ import numbers
 from collections.abc import Mapping
 from fractions import Fraction
 
-from .engine import EventKind, Simulation
+from typing import TYPE_CHECKING, Any, Callable, Iterable, TextIO, Union
+
 from .errors import UnsupportedRegimeError
 from .model import ThickFlow
+from .events import EventKind
 from .numbers import positive
+
+if TYPE_CHECKING:                  # the engine imports numpy: loaded when a point runs
+    from .engine import Simulation
 
 __all__ = ["sweep", "grid_points", "measure", "write_csv", "OBSERVABLES", "DEFAULT_OBSERVABLES",
            "PARAMETERS", "DEFAULTS"]
@@ -205,6 +210,7 @@ def measure(point, observables=DEFAULT_OBSERVABLES, stall=10, exact=None) -> dic
     """
     items = _observable_list(observables)
     model, r0, n, row = _resolve(point, stall, exact)
+    from .engine import Simulation
     sim = Simulation(model, r0=r0)
     stalls = []
     for ev in sim.events():
