@@ -841,8 +841,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     counts: dict[EventKind, int] = {}
     first = sim.event_count + 1
     fh = _open_output(args.output)
-    out: _CsvOut | _JsonOut | _TableOut
-    out = {"csv": _CsvOut, "json": _JsonOut, "table": _TableOut}[args.format](fh)
+    writers: dict[str, type[_CsvOut] | type[_JsonOut] | type[_TableOut]] = {
+        "csv": _CsvOut, "json": _JsonOut, "table": _TableOut}
+    out = writers[args.format](fh)
     stopped = None
     error: UnsupportedRegimeError | None = None
     if until is not None:

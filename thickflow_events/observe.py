@@ -53,7 +53,7 @@ def _slope_front(sim: Simulation) -> Any:
 
 OBSERVABLES: dict[str, Callable[[Simulation], Any]] = {
     "index": lambda sim: sim.event_count,
-    "time": lambda sim: sim.time,
+    "time": lambda sim: sim.time,  # type: ignore[has-type]
     "front": _front,
     "h_wall": _h_wall,
     "slope_wall": _slope_wall,

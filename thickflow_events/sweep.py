@@ -28,15 +28,20 @@ import numbers
 from collections.abc import Mapping
 from fractions import Fraction
 
-from typing import TYPE_CHECKING, Any, Callable, Iterable, TextIO, Union
+from typing import TYPE_CHECKING, Any, Callable, Iterable, TextIO
 
 from .errors import UnsupportedRegimeError
 from .model import ThickFlow
-from .events import EventKind
+from .events import Event, EventKind
 from .numbers import positive
 
 if TYPE_CHECKING:                  # the engine imports numpy: loaded when a point runs
+    from concurrent.futures import Executor
+
     from .engine import Simulation
+
+#: An observable: a top-level function of the simulation stopped at the Nth stall and its N stalls.
+Observable = Callable[["Simulation", "list[Event]"], Any]
 
 __all__ = ["sweep", "grid_points", "measure", "write_csv", "OBSERVABLES", "DEFAULT_OBSERVABLES",
            "PARAMETERS", "DEFAULTS"]
@@ -52,48 +57,48 @@ _STALL_KINDS = (EventKind.FRONT_A_TO_B, EventKind.DOWNHILL_AT_FRONT)
 
 # --- observables: top-level functions of (sim, stalls), so that they pickle -------------------------
 
-def time(sim, stalls):
+def time(sim: Simulation, stalls: list[Event]) -> Any:
     """t_{2N-1}: the time of the Nth stall."""
     return stalls[-1].time
 
 
-def front(sim, stalls):
+def front(sim: Simulation, stalls: list[Event]) -> Any:
     """x_N: the front's position at the Nth stall."""
     return stalls[-1].x
 
 
-def layer_width(sim, stalls):
+def layer_width(sim: Simulation, stalls: list[Event]) -> Any:
     """lambda as measured: x_{N-1} - x_N, the spacing of the last two stalls (x_0 = 0, the wall)."""
     before = stalls[-2].x if len(stalls) > 1 else sim.model.zero
     return before - stalls[-1].x
 
 
-def wall_slope(sim, stalls):
+def wall_slope(sim: Simulation, stalls: list[Event]) -> Any:
     """The slope of h at the wall (from the left) at the Nth stall: eq. (12) with m = N."""
     return sim.profiles()[1].slope(sim.model.zero, side="left")
 
 
-def emitted_slope(sim, stalls):
+def emitted_slope(sim: Simulation, stalls: list[Event]) -> Any:
     """The slope of h the front emits from the Nth stall on: eq. (12) with m = N + 1."""
     return stalls[-1].emitted
 
 
-def wall_height(sim, stalls):
+def wall_height(sim: Simulation, stalls: list[Event]) -> Any:
     """h(0) at the Nth stall."""
     return sim.h(sim.model.zero)
 
 
-def front_speed(sim, stalls):
+def front_speed(sim: Simulation, stalls: list[Event]) -> Any:
     """The front's speed after the Nth stall: -v v_u / V_N (eq. 6)."""
     return stalls[-1].front_speed
 
 
-def mass(sim, stalls):
+def mass(sim: Simulation, stalls: list[Event]) -> Any:
     """The pile's mass (integral of r + h) at the Nth stall: v r0 t_{2N-1}."""
     return sim.mass()
 
 
-def events(sim, stalls):
+def events(sim: Simulation, stalls: list[Event]) -> Any:
     """The number of events processed up to the Nth stall (2N - 1 in the paper's problem)."""
     return sim.event_count
 
@@ -108,14 +113,14 @@ DEFAULT_OBSERVABLES = ("layer_width", "front", "wall_slope", "emitted_slope", "w
 
 # --- the grid -----------------------------------------------------------------------------------
 
-def _check_names(point, where):
+def _check_names(point: Iterable[str], where: str) -> None:
     for name in point:
         if name not in PARAMETERS and name != "stall":
             raise ValueError(f"{where} has an unknown parameter {name!r}; "
                              f"use {', '.join(PARAMETERS)} or stall")
 
 
-def grid_points(grid) -> list:
+def grid_points(grid: Mapping[str, Any] | Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """The parameter points of ``grid``, in a deterministic order, as dicts.
 
     ``grid`` is either a mapping of parameter name to a list of values (the Cartesian product, in
@@ -154,7 +159,7 @@ def grid_points(grid) -> list:
     return points
 
 
-def _observable_list(observables):
+def _observable_list(observables: Any) -> list[tuple[str, str | Observable]]:
     """Normalise to a list of (column name, name-or-function) pairs."""
     if isinstance(observables, (str, bytes)) or callable(observables):
         observables = [observables]
@@ -175,26 +180,28 @@ def _observable_list(observables):
     return items
 
 
-def _check_stall(stall, where="stall"):
+def _check_stall(stall: Any, where: str = "stall") -> int:
     if isinstance(stall, bool) or not isinstance(stall, numbers.Integral) or stall < 1:
         raise ValueError(f"{where} must be a whole number >= 1 (got {stall!r})")
     return int(stall)
 
 
-def _resolve(point, stall, exact):
+def _resolve(point: Mapping[str, Any], stall: int, exact: bool | None) -> tuple[ThickFlow, Any, int, dict[str, Any]]:
     """Full parameters of one point: (ThickFlow, r0, N, row head); raises for bad values."""
     values = {**DEFAULTS, **{k: v for k, v in point.items() if k != "stall"}}
     n = _check_stall(point.get("stall", stall), "stall")
     model = ThickFlow(values["v"], values["v_u"], values["theta_f"], exact=exact)
     r0 = model.number(values["r0"], "r0")
     positive(r0, "r0")
-    head = {"v": model.v, "v_u": model.v_u, "theta_f": model.theta_f, "r0": r0, "stall": n}
+    params: Any = model                    # ThickFlow sets its slots in __init__, unseen by a type checker
+    head = {"v": params.v, "v_u": params.v_u, "theta_f": params.theta_f, "r0": r0, "stall": n}
     return model, r0, n, head
 
 
 # --- the work item --------------------------------------------------------------------------------
 
-def measure(point, observables=DEFAULT_OBSERVABLES, stall=10, exact=None) -> dict:
+def measure(point: Mapping[str, Any], observables: Any = DEFAULT_OBSERVABLES, stall: int = 10,
+            exact: bool | None = None) -> dict[str, Any]:
     """Run one parameter point to its Nth stall and return its row: parameters, then observables.
 
     ``point`` is a dict of parameter values (missing ones take ``DEFAULTS``; a ``stall`` entry
@@ -226,7 +233,7 @@ def measure(point, observables=DEFAULT_OBSERVABLES, stall=10, exact=None) -> dic
     return row
 
 
-def _work(point, observables, stall, exact):
+def _work(point: Mapping[str, Any], observables: Any, stall: int, exact: bool | None) -> dict[str, Any]:
     """The item sent to an executor: ``measure``, with the engine's refusals returned as data.
 
     ``UnsupportedRegimeError`` takes keyword-only arguments and does not pickle back from a
@@ -238,8 +245,9 @@ def _work(point, observables, stall, exact):
         return {"__unsupported__": {"law": exc.law, "detail": exc.detail, "time": exc.time, "x": exc.x}}
 
 
-def sweep(grid, observables=DEFAULT_OBSERVABLES, *, stall=10, executor=None, exact=None,
-          on_error="raise") -> list:
+def sweep(grid: Mapping[str, Any] | Iterable[Mapping[str, Any]], observables: Any = DEFAULT_OBSERVABLES, *,
+          stall: int = 10, executor: Executor | None = None, exact: bool | None = None,
+          on_error: str = "raise") -> list[dict[str, Any]]:
     """Measure every point of ``grid`` at its Nth stall; return one row (a dict) per point, in order.
 
     - ``grid``: a dict of parameter name to list of values (the Cartesian product) or a list of
@@ -300,7 +308,7 @@ def sweep(grid, observables=DEFAULT_OBSERVABLES, *, stall=10, executor=None, exa
 
 # --- output -----------------------------------------------------------------------------------------
 
-def _cell(value) -> str:
+def _cell(value: Any) -> str:
     if value is None:
         return ""
     if isinstance(value, Fraction):
@@ -312,7 +320,7 @@ def _cell(value) -> str:
     return str(value)
 
 
-def write_csv(rows, fh) -> None:
+def write_csv(rows: Iterable[Mapping[str, Any]], fh: TextIO) -> None:
     """Write sweep rows as CSV to the text file ``fh``: a header, then one line per row.
 
     Exact values are written as ``p/q`` strings (``13/5``; integers as ``2``), floats with
