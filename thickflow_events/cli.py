@@ -1000,23 +1000,31 @@ def _scenario_figure(args: argparse.Namespace) -> Any:
     a = far if far is not None else min(lows + [zero]) - (abs(min(lows + [zero])) / 10 or 1)
     floor = Simulation(model, **flow).profiles()[1]
     lower_x, lower_y = plot.polyline(floor, a, zero)
+    xs = [float(x) for x in lower_x]
+    ax_layers.fill(xs + [xs[-1], xs[0]], [float(y) for y in lower_y] + [0.0, 0.0], facecolor="0.8",
+                   edgecolor="0.5", linewidth=0.5, label="the pile at t = 0")
     from matplotlib import colormaps
     cmap = colormaps["viridis"]
+    start = model.zero
     for i, (t, h) in enumerate(zip(times, profiles)):
         ux, uy = plot.polyline(h, a, zero)
         colour = cmap(i / 3)
         ax_h.plot([float(x) for x in ux], [float(y) for y in uy], color=colour, label=f"t = {float(t):.4g}")
         ax_layers.fill([float(x) for x in ux] + [float(x) for x in reversed(lower_x)],
                        [float(y) for y in uy] + [float(y) for y in reversed(lower_y)],
-                       facecolor=colour, edgecolor="white", linewidth=0.5)
+                       facecolor=colour, edgecolor="white", linewidth=0.5,
+                       label=f"deposited {float(start):.4g} < t <= {float(t):.4g}")
         lower_x, lower_y = ux, uy
+        start = t
+    ax_st.legend(loc="upper center", bbox_to_anchor=(0.5, -0.07), ncol=2, fontsize="small")
     ax_h.set_title("static height h at four times")
     ax_h.set_xlabel("x")
     ax_h.set_ylabel("h")
-    ax_h.legend(loc="best", fontsize="small")
+    ax_h.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=4, fontsize="small")
     ax_layers.set_title("layers: the grains deposited in each quarter of the run")
     ax_layers.set_xlabel("x")
     ax_layers.set_ylabel("h")
+    ax_layers.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2, fontsize="small")
     return fig
 
 
