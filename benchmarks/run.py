@@ -23,6 +23,8 @@ Sections (``--only`` takes a comma-separated list of these names):
               speed-up, identical event times, and its 10^6-period run
   grid     6. side by side with the finite-volume grid solver of tests/grid_solver.py
   profile  cProfile of 2*10^4 events, exact and float (and fast=False): the top 10 by own and cumulative time
+  cli      8. the command line: CPU of `thickflow run --float --events N --format csv -o FILE` against a
+              plain sim.step() loop over the same events, each in a fresh process; `thickflow --help`
 """
 
 from __future__ import annotations
@@ -46,12 +48,14 @@ from fractions import Fraction
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-SECTIONS = ["float", "exact", "general", "ratios", "long", "long-general", "memory", "gmpy2", "grid", "profile"]
+SECTIONS = ["float", "exact", "general", "ratios", "long", "long-general", "memory", "gmpy2", "grid", "profile",
+            "cli"]
 
 # Sizes: (default, --quick). --periods overrides the long-run length.
 SIZES = {
     "float_warmup": (10_000, 1_000), "float_events": (200_000, 20_000),
     "exact_warmup": (10_000, 500), "exact_events": (50_000, 2_000),
+    "cli_events": (200_000, 20_000),      # the command line's csv export against a step() loop
     "periods": (10**6, 10**3),            # the long run (figure 3); its targets are for 10^6 periods
     "extrapolate_from": (10**5, 10**3),   # the run measured when the long run would exceed --budget
     "mem_small": (10**4, 10**2),          # the short run of figure 4
@@ -812,11 +816,73 @@ def sec_profile(rep, args, cfg):
 
 # --- main ------------------------------------------------------------------------------------------
 
+# --- 8. the command line -------------------------------------------------------------------------
+
+CLI_TARGET = 1.5        # the command line's CPU against a plain step() loop's, both whole processes
+
+_LOOP = ("import sys, thickflow_events as tfe\n"
+         "sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0)\n"
+         "step = sim.step\n"
+         "for _ in range(int(sys.argv[1])):\n"
+         "    step()\n")
+
+
+def _child_cpu(argv, repo, cwd):
+    """CPU seconds (user + system) of one fresh process running ``argv``, and its completed process."""
+    import resource
+    env = dict(os.environ, PYTHONPATH=repo + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    proc = subprocess.run(argv, capture_output=True, text=True, env=env, cwd=cwd)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), proc
+
+
+def sec_cli(rep, args, cfg):
+    import tempfile
+    n = cfg["cli_events"]
+    repeats = cfg["repeats"]
+    rep.section(f"8. the command line: {n:,} float events to csv against a step() loop (CPU of whole processes)")
+    out = rep.results["cli"] = {"events": n}
+    with tempfile.TemporaryDirectory() as tmp:
+        csv_path = os.path.join(tmp, "f.csv")
+        loop = [sys.executable, "-c", _LOOP, str(n)]
+        run = [sys.executable, "-m", "thickflow_events", "run", "--float", "--events", str(n), "--format", "csv",
+               "-o", csv_path]
+        loops, clis = [], []
+        for _ in range(repeats):
+            cpu, proc = _child_cpu(loop, args.repo, tmp)
+            if proc.returncode != 0:
+                rep.check("8", f"the step() loop exited {proc.returncode}: {proc.stderr.strip()[:200]}", False)
+                return
+            loops.append(cpu)
+            cpu, proc = _child_cpu(run, args.repo, tmp)
+            if proc.returncode != 0:
+                rep.check("8", f"thickflow run exited {proc.returncode}: {proc.stderr.strip()[:200]}", False)
+                return
+            clis.append(cpu)
+        with open(csv_path) as fh:
+            rows = sum(1 for _ in fh) - 1
+        rep.check("8", f"the csv holds every event ({rows:,} rows for {n:,} events)", rows == n)
+        helps = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            _child_cpu([sys.executable, "-m", "thickflow_events", "--help"], args.repo, tmp)
+            helps.append(time.perf_counter() - t0)
+    out.update({"loop_cpu_s": min(loops), "cli_cpu_s": min(clis), "all_loop": loops, "all_cli": clis,
+                "help_wall_s": min(helps)})
+    ratio = out["ratio"] = min(clis) / min(loops)
+    rep.line(f"step() loop: {min(loops):.2f} s CPU (runs: {', '.join(f'{x:.2f}' for x in loops)})")
+    rep.line(f"thickflow run --format csv -o: {min(clis):.2f} s CPU (runs: {', '.join(f'{x:.2f}' for x in clis)})")
+    rep.target("8", f"the command line takes x{ratio:.2f} the loop's CPU (target <= {CLI_TARGET:g}x)",
+               ratio <= CLI_TARGET)
+    rep.note("8", f"thickflow --help: {min(helps) * 1000:.0f} ms wall", "INFO")
+
+
 RUNNERS = {
     "float": lambda rep, args, cfg: sec_rate(rep, args, cfg, "float"),
     "exact": lambda rep, args, cfg: sec_rate(rep, args, cfg, "exact"),
     "general": sec_general, "ratios": sec_ratios, "long": sec_long, "long-general": sec_long_general,
-    "memory": sec_memory, "gmpy2": sec_gmpy2, "grid": sec_grid, "profile": sec_profile,
+    "memory": sec_memory, "gmpy2": sec_gmpy2, "grid": sec_grid, "profile": sec_profile, "cli": sec_cli,
 }
 
 
