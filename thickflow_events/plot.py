@@ -1,10 +1,18 @@
 """Figures drawn from the engine's exact data: the paper's Figs. 1-3, space-time diagrams, layers.
 
 Needs matplotlib (``pip install 'thickflow_events[plot]'``). The core package never imports it:
-this module imports it only inside the drawing functions, and builds every figure as a bare
-``matplotlib.figure.Figure`` (no pyplot, no global state, no display needed: PNG goes through
-Agg). Each drawing function returns its Figure; save it with ``fig.savefig(path)`` or ``save``.
-In a notebook, run ``%matplotlib inline`` once so that a returned Figure shows.
+this module imports it only inside the drawing functions. Each drawing function returns its
+Figure; save it with ``fig.savefig(path)`` or ``save``. Where the figure comes from:
+
+- if the program has imported ``matplotlib.pyplot`` (``import matplotlib.pyplot as plt``), the
+  figure is made by ``plt.figure``, so ``plt.show()`` shows it like any pyplot figure (and
+  ``plt.close(fig)`` frees it);
+- otherwise it is a bare ``matplotlib.figure.Figure``: no pyplot, no global state, no display
+  needed (PNG goes through Agg), which suits scripts that only save files and servers.
+
+In a notebook, run ``%matplotlib inline`` once so that a returned Figure shows. Legends stand
+outside the axes, right of them, so that they never cover the data (``ax.legend(...)`` moves one);
+given an ``ax`` of your own, the legend is placed inside it where it covers the least.
 
 What is drawn is the engine's data, exactly, converted to float only at the last step:
 
@@ -59,8 +67,8 @@ _STYLE = {
     "closed": {"color": "0.2", "linestyle": "-", "linewidth": 3.0},
 }
 _LABEL = {
-    "uphill": "uphill break, speed +v_u (breaks of r and h)",
-    "downhill": "downhill break, speed -v (break of r only)",
+    "uphill": "uphill break, speed +v_u\n(breaks of r and h)",
+    "downhill": "downhill break, speed -v\n(break of r only)",
     "front": "front",
     "tail": "tail",
     "wall": "inflow wall",
@@ -325,12 +333,32 @@ def slope_runs(model, r0, periods=6) -> tuple:
 
 # --- drawing --------------------------------------------------------------------------------------
 
-def _axes(ax, figsize):
+def _new_figure(figsize):
+    """A constrained-layout figure: pyplot's when the program uses pyplot (so that ``plt.show()``
+    shows it), a bare Figure otherwise."""
+    import sys
     Figure = require_matplotlib()
+    if "matplotlib.pyplot" in sys.modules:
+        import matplotlib.pyplot as plt
+        return plt.figure(figsize=figsize, layout="constrained")
+    return Figure(figsize=figsize, layout="constrained")
+
+
+def _axes(ax, figsize):
+    require_matplotlib()
     if ax is not None:
         return ax.figure, ax
-    fig = Figure(figsize=figsize, layout="constrained")
+    fig = _new_figure(figsize)
     return fig, fig.add_subplot()
+
+
+def _legend(ax, owned, gap=0.02):
+    """The legend of ``ax``: outside the axes, right of them (``gap`` of the axes' width away), on a
+    figure of our own; inside where it covers the least on the caller's axes."""
+    if owned:
+        ax.legend(loc="upper left", bbox_to_anchor=(1 + gap, 1.0), borderaxespad=0.0, fontsize="small")
+    else:
+        ax.legend(loc="best", fontsize="small")
 
 
 def _f(values):
@@ -364,6 +392,7 @@ def spacetime(source, until=None, *, events=None, ax=None, shade=True, show_brea
             raise TypeError(f"source must be a SpaceTime, a Simulation or a function returning one "
                             f"(got {source!r})")
         rec = record_spacetime(sim, until, events=events)
+    owned = ax is None
     fig, ax = _axes(ax, figsize)
     from matplotlib.collections import PolyCollection
 
@@ -421,7 +450,7 @@ def spacetime(source, until=None, *, events=None, ax=None, shade=True, show_brea
         ax.set_ylabel("t")
     if title:
         ax.set_title(title)
-    ax.legend(loc="best", fontsize="small")
+    _legend(ax, owned)
     return fig
 
 
@@ -445,6 +474,7 @@ def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figs
         raise ValueError(f"periods must be a whole number >= 1 (got {periods!r})")
     sim = Simulation(model, r0=r0, history=True)
     rec = record_spacetime(sim, events=2 * periods + 1)
+    ax_given = ax
     fig = spacetime(rec, ax=ax, shade=shade, transpose=transpose, figsize=figsize,
                     title=f"Fig. 2: v/v_u = {float(laws.speed_ratio(model)):.3g}, r0 = {float(sim.r0())}")
     ax = fig.axes[0] if ax is None else ax
@@ -453,12 +483,24 @@ def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figs
     pts = (ts, xs) if transpose else (xs, ts)
     ax.plot(*pts, linestyle="none", marker="o", markersize=5, color="black", gid="stalls",
             label="stalls x_m = -m lambda", zorder=4)
-    for m, (px, py) in enumerate(zip(*pts), start=1):
-        ax.annotate(f"$x_{{{m}}}$", (px, py), textcoords="offset points", xytext=(-14, 4), fontsize=8)
     guide = ax.axhline if transpose else ax.axvline
     for x in xs:       # the stall positions are periodic: x_m = -m lambda
         guide(x, color="0.6", linestyle=":", linewidth=0.8, gid="stall guide", zorder=0)
-    ax.legend(loc="best", fontsize="small")
+    # The labels x_m are tick labels of a second axis along the stall positions (on top, or on the
+    # right when transposed), every k-th one so that neighbours never overlap: the layout makes
+    # room for them, so none is clipped or lies on the data.
+    side = ax.secondary_yaxis("right") if transpose else ax.secondary_xaxis("top")
+    side.set_gid("stall labels")
+    bbox = ax.get_position()
+    fig_w, fig_h = ax.figure.get_size_inches()
+    room = (bbox.height * fig_h if transpose else bbox.width * fig_w) * 72      # points along the axis
+    per_label = 14 if transpose else 10 + 5 * len(str(len(xs)))                 # points one label needs
+    step = max(1, -(-len(xs) * per_label // max(int(room), 1)))
+    shown = list(range(0, len(xs), step))
+    axis = side.yaxis if transpose else side.xaxis
+    axis.set_ticks([xs[i] for i in shown], [f"$x_{{{i + 1}}}$" for i in shown])
+    axis.set_tick_params(labelsize=8, length=3)
+    _legend(ax, ax_given is None, gap=0.1 if transpose else 0.02)    # clear of the labels on the right
     return fig
 
 
@@ -481,7 +523,7 @@ def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
     drawn through their exact vertices. One panel per stage, h solid (``gid='h'``) and r dashed
     (``gid='r'``). Returns the Figure.
     """
-    Figure = require_matplotlib()
+    require_matplotlib()
     times = stage_times(model, r0, period)
     sim = Simulation(model, r0=r0)
     profiles = []
@@ -491,7 +533,7 @@ def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
     x_lo = min(front for _, front, _, _ in profiles)
     a = x_lo - (model.zero - x_lo) / 10
     zero = model.zero
-    fig = Figure(figsize=figsize, layout="constrained")
+    fig = _new_figure(figsize)
     axes = fig.subplots(5, 1, sharex=True, sharey=True)
     m = period
     names = [f"(a) $t_{{{2 * m - 2}}} < t < t_{{{2 * m - 1}}}$", f"(b) $t = t_{{{2 * m - 1}}}$",
@@ -507,15 +549,17 @@ def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
     return fig
 
 
-def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2)):
+def figure3(model, r0, periods=6, *, ax=None, asymptote=True, figsize=(7.4, 4.2)):
     """The paper's Fig. 3: theta / theta_f against time, the slope of h measured from the engine.
 
     Each horizontal line (``gid='slope'``) is one slope of h on the pile, for as long as it lasts
     (``slope_runs``: t_{2m-3} < t < t_{2m} for eq. (12)'s theta_m); the intervals where h has two
     slopes (t_{2m-1} < t < t_{2m}) are shaded (``gid='two slopes'``). Up to t_{2N}, N =
-    ``periods``. ``asymptote=True`` overlays the paper's long-time law eq. (13), labelled as
-    such. Returns the Figure.
+    ``periods``. The repose slope theta_f (theta / theta_f = 1, ``gid='theta_f'``), which the
+    slope approaches from below, is a dashed line; the paper's long-time law eq. (13) is overlaid,
+    labelled as such (``gid='eq13'``; ``asymptote=False`` leaves it out). Returns the Figure.
     """
+    owned = ax is None
     fig, ax = _axes(ax, figsize)
     runs, two = slope_runs(model, r0, periods)
     for i, (a, b) in enumerate(two):
@@ -534,11 +578,15 @@ def figure3(model, r0, periods=6, *, ax=None, asymptote=False, figsize=(6.4, 4.2
         ts = np.linspace(t_end / 50, t_end, 200)
         ax.plot(ts, [1 - float(laws.relative_slope(model, sol.slope_deficit_asymptotic(float(t)))) for t in ts],
                 color="tab:green", linestyle=":", gid="eq13", label="eq. (13), long times (paper)")
+    ax.axhline(1.0, color="tab:red", linestyle="--", linewidth=1.0, gid="theta_f",
+               label="theta_f, the repose slope")
     ax.set_xlim(0, t_end)
+    low = min((float(laws.relative_slope(model, s)) for s, _, _ in runs), default=0.0)
+    ax.set_ylim(low - 0.05 * (1 - low), 1 + 0.05 * (1 - low))
     ax.set_xlabel("t")
     ax.set_ylabel("theta / theta_f")
     ax.set_title("Fig. 3: the slope relaxes to theta_f from below")
-    ax.legend(loc="lower right", fontsize="small")
+    _legend(ax, owned)
     return fig
 
 
@@ -550,7 +598,7 @@ def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
     of ``sim.profiles()``, on x from a little left of the lowest breakpoint to the wall. ``axes``
     may be a pair of Axes to draw into. Returns the Figure.
     """
-    Figure = require_matplotlib()
+    require_matplotlib()
     from matplotlib import colormaps
     model = sim.model
     ts = sorted(model.number(t, f"times[{i}]") for i, t in enumerate(times))
@@ -567,7 +615,7 @@ def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
     if sim.far is not None:
         a = sim.far                        # nothing lies beyond the far boundary
     if axes is None:
-        fig = Figure(figsize=figsize, layout="constrained")
+        fig = _new_figure(figsize)
         ax_h, ax_r = fig.subplots(2, 1, sharex=True)
     else:
         ax_h, ax_r = axes
