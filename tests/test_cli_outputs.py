@@ -193,6 +193,24 @@ def test_ctrl_c_writes_a_last_checkpoint_and_exits_130(tmp_path):
     assert nxt.index == sim.event_count and nxt.kind.value in ("uphill_at_wall", "downhill_at_front")
 
 
+@pytest.mark.parametrize("fmt", ["csv", "json", "table"])
+def test_a_refusal_mid_run_keeps_the_events_so_far(capsys, tmp_path, fmt):
+    """A run the engine refuses after 4 events exits 3 with one line; the output holds those 4
+    events (json stays valid and says why it stopped)."""
+    path = tmp_path / f"out.{fmt}"
+    code, err = fails(capsys, "run", "--inflow", "0:1,9:1,9:0", "--far", "wall:-2", "--events", "50",
+                      "--format", fmt, "-o", str(path))
+    assert code == 3 and len(err.splitlines()) == 1 and err.startswith("thickflow run: unsupported: tail")
+    text = path.read_text()
+    if fmt == "csv":
+        assert [row.split(",")[0] for row in text.splitlines()] == ["n", "1", "2", "3", "4"]
+    elif fmt == "json":
+        data = json.loads(text)
+        assert [e["n"] for e in data["events"]] == [1, 2, 3, 4] and data["summary"]["stopped"].startswith("unsupported")
+    else:
+        assert "stopped after 4 events: unsupported: tail" in text and "pouring_stopped" in text
+
+
 # --- file errors ------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("argv,path", [

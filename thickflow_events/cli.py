@@ -29,7 +29,6 @@ checkpoint (with ``--checkpoint``) and exits with code 130.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -639,7 +638,10 @@ class _TableOut:
                 out.write(f"  ... {self.count - len(rows)} events left out of this table "
                           f"(--format csv or json writes them all) ...\n")
             out.write("  ".join(cell.rjust(w) for cell, w in zip(row, widths)).rstrip() + "\n")
-        out.write(_render_summary(summary))
+        if "stopped" in summary and "time" not in summary:          # the run was refused mid-way
+            out.write(f"\nstopped after {summary['events']} events: {summary['stopped']}\n")
+        else:
+            out.write(_render_summary(summary))
 
 
 def _jsonable(value: Any) -> Any:
@@ -888,18 +890,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
         _write_atomically(ckpt, sim.to_json())
     if interrupt.hit:
         stopped = f"interrupted (Ctrl-C) after event {sim.event_count}"
-    if error is not None:
-        summary = {"events": done, "stopped": stopped}
-        if args.format == "json":
-            fh.write(f'\n],\n"summary": {json.dumps(_jsonable(summary), indent=1)}\n}}\n')
+    model = sim.model
+    mode = "exact" if sim.exact else "float"
+    header = (f"thickflow run: v = {_show(model.v)}, v_u = {_show(model.v_u)}, "
+              f"theta_f = {_show(model.theta_f)}, {mode} arithmetic"
+              f"{f', resumed from {args.resume}' if args.resume else ''}\n\n")
+    if error is not None:                  # the state may be half-updated: no summary of it
+        out.finish({"events": done, "stopped": stopped}, header)
     else:
         summary = _summary(sim, counts, first if done else None, paper, args.rtol, stopped)
         summary["scenario"] = None if paper is not None else _scenario_words(sim)
-        mode = "exact" if sim.exact else "float"
-        model = sim.model
-        header = (f"thickflow run: v = {_show(model.v)}, v_u = {_show(model.v_u)}, "
-                  f"theta_f = {_show(model.theta_f)}, {mode} arithmetic"
-                  f"{f', resumed from {args.resume}' if args.resume else ''}\n\n")
         out.finish(summary, header)
     fh.flush()
     if fh is not sys.stdout:
