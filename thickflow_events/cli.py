@@ -206,13 +206,9 @@ def _approx(value: Any) -> str:
 
 # --- the parser -------------------------------------------------------------------------------------
 
-class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose own errors (not argparse's) are one line with no usage."""
-
-
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
     from . import __version__
-    p = _Parser(prog="thickflow", description=(__doc__ or "").splitlines()[0],
+    p = argparse.ArgumentParser(prog="thickflow", description=(__doc__ or "").splitlines()[0],
                 epilog="Rationals are written 3/10; a number with a decimal point is a float.")
     p.add_argument("--version", action="version", version=f"thickflow {__version__}",
                    help="print the version of thickflow_events and exit")
@@ -442,8 +438,9 @@ def _build(args: argparse.Namespace) -> Simulation:
                                            for t, q in args.inflow]}
     else:
         r0 = PAPER["r0"] if args.r0 is None else args.r0
-        if r0 < 0:
-            raise CliError(f"argument --r0: r0 must be a number >= 0 (got {_show(r0)})")
+        if not r0 > 0:
+            raise CliError(f"argument --r0: r0 must be a positive number (got {_show(r0)}); for an inflow "
+                           f"that starts later or stops, give --inflow t:r0,... instead")
         flow = {"r0": r0}
     pile = None if args.pile is None else [(_in_run(model, "--pile", x), _in_run(model, "--pile", h))
                                            for x, h in args.pile]
@@ -555,8 +552,10 @@ def _scenario_words(sim: Simulation) -> str:
     parts = []
     if sim.initial_pile.breakpoints or sim.initial_pile.constant_left != 0:
         parts.append("a pile")
-    if sim.inflow.breakpoints or not sim.r0() > 0:
+    if sim.inflow.breakpoints:
         parts.append("an inflow schedule")
+    elif not sim.r0() > 0:
+        parts.append("no inflow")
     if sim.far is not None:
         parts.append("a far boundary")
     return " and ".join(parts) or "another scenario"
