@@ -385,7 +385,7 @@ def _stderr_on_a_terminal(argv, seconds=120):
     return proc.wait(timeout=seconds), b"".join(chunks).decode(errors="replace")
 
 
-@pytest.mark.parametrize("span", [["--events", "400000"], ["--until", "2e10"]])
+@pytest.mark.parametrize("span", [["--events", "400000"], ["--until", "2e11"]])
 def test_a_long_run_shows_a_bar_with_rate_and_eta_on_a_terminal(span):
     """On a terminal a long run, by events or to a time, shows a bar with the rate and the ETA."""
     code, screen = _stderr_on_a_terminal(["run", "--float", *span, "--format", "csv", "-o", os.devnull])
