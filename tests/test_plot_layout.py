@@ -126,3 +126,25 @@ def test_figures_are_pyplot_figures_when_the_program_uses_pyplot():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split() == ["True", "False"]
+
+
+def _scenario_figure():
+    from thickflow_events import cli
+    parser, _ = cli._parser()
+    args = parser.parse_args(["figure", "scenario", "--pile=-4:0,0:2", "--inflow", "0:1,20:1,20:0",
+                              "--far=edge:-10", "--until", "60", "-o", "unused.png"])
+    return cli._scenario_figure(args)
+
+
+@pytest.mark.parametrize("name", [*FIGURES, "thickflow figure scenario"])
+def test_no_text_is_clipped(name):
+    """What the figure draws (titles, axis and tick labels, legends, colour bars) lies inside it."""
+    fig = _scenario_figure() if name == "thickflow figure scenario" else FIGURES[name]()
+    renderer = _drawn(fig)
+    tight = fig.get_tightbbox(renderer)            # in inches
+    width, height = fig.get_size_inches()
+    assert tight.x0 >= -0.01 and tight.y0 >= -0.01 and tight.x1 <= width + 0.01 and tight.y1 <= height + 0.01, \
+        (name, tight, (width, height))
+    titles = [ax.title for ax in fig.axes if ax.get_title()]
+    boxes = [t.get_window_extent(renderer) for t in titles]
+    assert all(not _overlap(a, b) for i, a in enumerate(boxes) for b in boxes[i + 1:])

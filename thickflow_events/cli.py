@@ -967,7 +967,7 @@ def _cmd_figure(args: argparse.Namespace) -> int:
 
 
 def _scenario_figure(args: argparse.Namespace) -> Any:
-    """The space-time diagram, the profiles at four times and the layers of one scenario."""
+    """The space-time diagram, the profiles h and r at four times and the layers of one scenario."""
     from matplotlib.figure import Figure
 
     from . import plot
@@ -993,6 +993,11 @@ def _scenario_figure(args: argparse.Namespace) -> Any:
     probe = Simulation(model, **flow)
     times = [until * k / 4 for k in range(1, 5)]
     profiles = probe.stratigraphy(times)
+    rolling = Simulation(model, **flow)
+    layers_r = []
+    for t in times:
+        rolling.run_until(t)
+        layers_r.append(rolling.profiles()[0])
     zero = model.zero
     lows = [h.breakpoints[0] for h in profiles if h.breakpoints]
     far = probe.far
@@ -1008,7 +1013,10 @@ def _scenario_figure(args: argparse.Namespace) -> Any:
     for i, (t, h) in enumerate(zip(times, profiles)):
         ux, uy = plot.polyline(h, a, zero)
         colour = cmap(i / 3)
-        ax_h.plot([float(x) for x in ux], [float(y) for y in uy], color=colour, label=f"t = {float(t):.4g}")
+        ax_h.plot([float(x) for x in ux], [float(y) for y in uy], color=colour, label=f"h, t = {float(t):.4g}")
+        rx, ry = plot.polyline(layers_r[i], a, zero)
+        ax_h.plot([float(x) for x in rx], [float(y) for y in ry], color=colour, linestyle="--",
+                  label=f"r, t = {float(t):.4g}")
         ax_layers.fill([float(x) for x in ux] + [float(x) for x in reversed(lower_x)],
                        [float(y) for y in uy] + [float(y) for y in reversed(lower_y)],
                        facecolor=colour, edgecolor="white", linewidth=0.5,
@@ -1016,9 +1024,9 @@ def _scenario_figure(args: argparse.Namespace) -> Any:
         lower_x, lower_y = ux, uy
         start = t
     ax_st.legend(loc="upper center", bbox_to_anchor=(0.5, -0.07), ncol=2, fontsize="small")
-    ax_h.set_title("static height h at four times")
+    ax_h.set_title("h (static, solid) and r (rolling, dashed) at four times")
     ax_h.set_xlabel("x")
-    ax_h.set_ylabel("h")
+    ax_h.set_ylabel("h, r")
     ax_h.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=4, fontsize="small")
     ax_layers.set_title("layers: the grains deposited in each quarter of the run")
     ax_layers.set_xlabel("x")
