@@ -37,7 +37,7 @@ import signal
 import sys
 import tempfile
 import threading
-from collections import deque
+from collections import Counter, deque
 from fractions import Fraction
 from typing import IO, TYPE_CHECKING, Any, Callable, Iterable, Sequence, Union
 
@@ -61,6 +61,7 @@ PAPER: dict[str, Fraction] = {"v": Fraction(3, 10), "vu": Fraction(1), "theta": 
 RTOL = 1e-9
 
 KEEP = 20          # events shown at each end of a long table
+BATCH = 1024       # events stepped between two writes of the rows
 SHOW = 3           # rows of each check shown at each end of a long run
 
 #: Event kinds at which the front changes speed: the stalls of the paper's problem.
@@ -572,11 +573,14 @@ class _CsvOut:
         fh.write("n,kind,time,x,emitted,front_speed\n")
 
     def event(self, ev: Event) -> None:
+        self.events([ev])
+
+    def events(self, batch: list[Event]) -> None:
         # No cell needs quoting: kinds are identifiers and numbers print as 13/5 or 2.6 (format()
         # of a Fraction is its p/q, of a float its repr).
-        e, s = ev.emitted, ev.front_speed
-        self.write(f"{ev.index},{ev.kind._value_},{ev.time},{ev.x},{'' if e is None else e},"
-                   f"{'' if s is None else s}\n")
+        self.write("".join([f"{e.index},{e.kind._value_},{e.time},{e.x},"
+                            f"{'' if e.emitted is None else e.emitted},"
+                            f"{'' if e.front_speed is None else e.front_speed}\n" for e in batch]))
 
     def finish(self, summary: dict[str, Any], text: str) -> None:
         pass
@@ -606,6 +610,10 @@ class _JsonOut:
                       f'"front_speed": {_jnum(ev.front_speed)}}}')
         self.sep = ",\n "
 
+    def events(self, batch: list[Event]) -> None:
+        for ev in batch:
+            self.event(ev)
+
     def finish(self, summary: dict[str, Any], text: str) -> None:
         self.fh.write(f'\n],\n"summary": {json.dumps(_jsonable(summary), indent=1)}\n}}\n')
 
@@ -622,6 +630,13 @@ class _TableOut:
     def event(self, ev: Event) -> None:
         self.count += 1
         (self.head if len(self.head) < KEEP else self.tail).append(ev)
+
+    def events(self, batch: list[Event]) -> None:
+        room = KEEP - len(self.head)
+        if room > 0:
+            self.head.extend(batch[:room])
+        self.tail.extend(batch[max(room, 0):])
+        self.count += len(batch)
 
     def finish(self, summary: dict[str, Any], text: str) -> None:
         head = ("n", "kind", "time", "time ~", "x", "x ~", "emitted slope", "front speed")
@@ -857,13 +872,44 @@ def _cmd_run(args: argparse.Namespace) -> int:
     done = 0
     try:
         with _Interrupt() as interrupt:
-            while total is None or done < total:
+            if until is None:
+                # In batches: the events of a batch are stepped, then written and measured together
+                # (Ctrl-C is acted on between batches, at most BATCH events later). A batch ends at
+                # each checkpoint, so a checkpoint holds exactly the events written before it.
+                assert total is not None
+                while done < total and not interrupt.hit:
+                    n = min(BATCH, total - done)
+                    if ckpt:
+                        n = min(n, every - done % every)
+                    batch: list[Event] = []
+                    append = batch.append
+                    try:
+                        for _ in range(n):
+                            ev = step()
+                            if ev is None:
+                                break
+                            append(ev)
+                    finally:                   # a refusal mid-batch keeps the batch's events
+                        done += len(batch)
+                        out.events(batch)
+                        for kind, c in Counter([ev.kind for ev in batch]).items():
+                            counts[kind] = counts.get(kind, 0) + c
+                        if paper_add is not None:
+                            for ev in batch:
+                                if ev.kind in _STALLS:
+                                    paper_add(ev)
+                    if len(batch) < n:
+                        stopped = f"no event is left after event {sim.event_count}"
+                        break
+                    if ckpt and done % every == 0:
+                        _write_atomically(ckpt, sim.to_json())
+                    progress.update(done, done)
+            while until is not None:
                 if interrupt.hit:
                     break
-                if until is not None:
-                    nxt = sim.next_event_time()
-                    if nxt is None or nxt > until:
-                        break
+                nxt = sim.next_event_time()
+                if nxt is None or nxt > until:
+                    break
                 ev = step()
                 if ev is None:
                     stopped = f"no event is left after event {sim.event_count}"
@@ -877,7 +923,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 if ckpt and done % every == 0:
                     _write_atomically(ckpt, sim.to_json())
                 if not done & 1023:
-                    progress.update(done if until is None else float(sim.time - t0), done)
+                    progress.update(float(sim.time - t0), done)
             if until is not None and not interrupt.hit:
                 sim.run_until(until)
     except UnsupportedRegimeError as exc:
