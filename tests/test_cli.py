@@ -129,7 +129,7 @@ def test_sweep_writes_exact_csv(capsys, tmp_path):
     out = tmp_path / "out.csv"
     code, _, _ = run(capsys, *SWEEP, "-o", str(out))
     assert code == 0
-    rows = list(csv.DictReader(out.open()))
+    rows = list(csv.DictReader(out.read_text().splitlines()))
     assert [(r["v"], r["r0"]) for r in rows] == [("1/10", "1"), ("1/10", "2"), ("3/10", "1"), ("3/10", "2"),
                                                  ("1/2", "1"), ("1/2", "2")]
     for r in rows:

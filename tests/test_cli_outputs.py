@@ -80,7 +80,8 @@ def test_table_says_how_many_rows_it_leaves_out(capsys):
 # --- the README's command lines, as written -----------------------------------------------------------
 
 def _readme_commands():
-    readme = open(os.path.join(os.path.dirname(__file__), "..", "README.md"), encoding="utf-8").read()
+    with open(os.path.join(os.path.dirname(__file__), "..", "README.md"), encoding="utf-8") as fh:
+        readme = fh.read()
     section = readme[readme.index("## Command line"):]
     section = section[:section.index("\n## ", 3)]
     lines = []

@@ -12,7 +12,8 @@ from fractions import Fraction
 import pytest
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
-README = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as _fh:
+    README = _fh.read()
 BLOCKS = re.findall(r"```python\n(.*?)```", README, flags=re.S)
 
 
@@ -68,7 +69,8 @@ def test_quickstart_commands_are_what_ci_runs():
     """The README's two quickstart commands are run, as written, by .ci/run in a fresh venv."""
     quick = README[README.index("## Quickstart"):]
     commands = re.findall(r"```\n(.*?)```", quick, flags=re.S)[0].strip().splitlines()
-    ci = open(os.path.join(ROOT, ".ci", "run"), encoding="utf-8").read()
+    with open(os.path.join(ROOT, ".ci", "run"), encoding="utf-8") as fh:
+        ci = fh.read()
     assert commands == ["pip install . && thickflow run", "pip install '.[test]' && pytest"]
     ci = ci.replace(" --quiet", "").replace(" > /dev/null", "")
     assert "python3 -m venv" in ci and all(c in ci for c in commands)
