@@ -11,9 +11,10 @@ The physics lives in ``thickflow_events.laws``; the paper's closed forms, used o
 by the tests, in ``thickflow_events.analytic``.
 """
 
+from .checks import check_invariants
 from .engine import Simulation
 from .events import Event, EventKind
-from .errors import UnsupportedRegimeError
+from .errors import InvariantError, UnsupportedRegimeError
 from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
 from .observe import record
@@ -27,6 +28,8 @@ __all__ = [
     "EventKind",
     "PiecewiseLinear",
     "UnsupportedRegimeError",
+    "InvariantError",
+    "check_invariants",
     "sweep",
     "record",
     "OpenEdge",

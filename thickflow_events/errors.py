@@ -7,7 +7,7 @@ law, so that a user can see exactly where the model stops.
 
 from __future__ import annotations
 
-__all__ = ["UnsupportedRegimeError"]
+__all__ = ["UnsupportedRegimeError", "InvariantError"]
 
 
 class UnsupportedRegimeError(RuntimeError):
@@ -45,3 +45,30 @@ class UnsupportedRegimeError(RuntimeError):
             time=self.time if self.time is not None else time,
             x=self.x if self.x is not None else x,
         )
+
+
+class InvariantError(AssertionError):
+    """An invariant of a run does not hold (``thickflow_events.check_invariants``).
+
+    Attributes: ``invariant`` (its name, one of ``thickflow_events.checks.INVARIANTS``), ``detail``
+    (what was found), ``time`` and ``x`` (where; ``x`` is None for a property of the whole pile).
+
+    >>> e = InvariantError("r >= 0", "min r = -1/3", time=2, x=-1)
+    >>> print(e)
+    r >= 0 broken at t = 2, x = -1: min r = -1/3
+    >>> isinstance(e, AssertionError)
+    True
+    """
+
+    def __init__(self, invariant: str, detail: str, *, time=None, x=None):
+        self.invariant = invariant
+        self.detail = detail
+        self.time = time
+        self.x = x
+        where = []
+        if time is not None:
+            where.append(f"t = {time}")
+        if x is not None:
+            where.append(f"x = {x}")
+        at = f" at {', '.join(where)}" if where else ""
+        super().__init__(f"{invariant} broken{at}: {detail}")

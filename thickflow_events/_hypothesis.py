@@ -1,0 +1,28 @@
+"""The package's ``hypothesis`` entry point: ``st.from_type(ThickFlow)`` draws ``testing.models()``.
+
+Hypothesis runs ``_hypothesis_setup_hook`` when it is imported; the strategies themselves are
+imported only when a test first asks for a ``ThickFlow``, so this costs nothing until then.
+
+>>> from hypothesis import strategies as st
+>>> from thickflow_events import ThickFlow
+>>> _hypothesis_setup_hook()
+>>> isinstance(st.from_type(ThickFlow).example(), ThickFlow)
+True
+"""
+
+from __future__ import annotations
+
+__all__ = []
+
+
+def _from_type(thing):
+    from .testing import models
+    return models()
+
+
+def _hypothesis_setup_hook():
+    """Register ``testing.models()`` for ``st.from_type(ThickFlow)``."""
+    from hypothesis import strategies as st
+
+    from .model import ThickFlow
+    st.register_type_strategy(ThickFlow, _from_type)
