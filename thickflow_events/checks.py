@@ -195,13 +195,6 @@ def check_invariants(sim) -> None:
         for x in h.jumps:
             if x not in cliffs:
                 _fail("h continuous", f"h jumps from {h.left(x)} to {h.right(x)}", t, x)
-    fed, now = sim.inflow_mass(), sim.mass()
-    balance = now + sim.outflow() - sim.initial_mass - fed
-    size = abs(fed) + abs(now) + abs(sim.initial_mass)
-    if abs(balance) > tol("r", size):
-        _fail("mass balance", f"mass {now} + outflow {sim.outflow()} - initial mass {sim.initial_mass} "
-                              f"- inflow mass {fed} = {balance}, not 0", t)
-
     # --- static ground -------------------------------------------------------------------------
     edges = [(z.lower.x(t), z.upper.x(t)) for z in state.zones]
     moving = [(b.x0, b.t0, b.speed) for z in state.zones for b in (z.lower, z.upper)]
@@ -218,6 +211,13 @@ def check_invariants(sim) -> None:
         reach = _reach(sim, seen, edges, moving, t)
         if reach is not None:
             _same_ground(h, seen.h, left, reach, f"what it was at t = {seen.time}", t, tol)
+    fed, now = sim.inflow_mass(), sim.mass()
+    balance = now + sim.outflow() - sim.initial_mass - fed
+    size = abs(fed) + abs(now) + abs(sim.initial_mass)
+    if abs(balance) > tol("r", size):
+        _fail("mass balance", f"mass {now} + outflow {sim.outflow()} - initial mass {sim.initial_mass} "
+                              f"- inflow mass {fed} = {balance}, not 0", t)
+
     _SEEN[sim] = _Seen(t, sim.event_count, h, edges, moving)
 
 
