@@ -1,12 +1,9 @@
 """Shared test helpers: Hypothesis strategies for exact parameters, and a registered profile."""
 
 import os
-import sys
 from fractions import Fraction
 
 from hypothesis import HealthCheck, settings, strategies as st
-
-sys.path.insert(0, os.path.dirname(__file__))
 
 settings.register_profile(
     "default", deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])

@@ -40,13 +40,35 @@ def step_through(sim, t, on_event=None):
 
 
 def close(a, b, rel=1e-9):
-    """a and b agree to ``rel`` relative (of the larger magnitude), or absolutely near 0."""
-    return abs(float(a) - float(b)) <= rel * max(1.0, abs(float(a)), abs(float(b)))
+    """a (a float) is b (exact or float) to ``rel`` relative, or ``rel`` absolute near 0."""
+    return abs(a - b) <= rel * max(1.0, abs(float(b)))
 
 
-def assert_events_agree(exact_events, float_events, rel=1e-9):
-    """Float events are the exact ones, kind by kind, with times and places within ``rel``."""
-    assert len(float_events) == len(exact_events), (len(float_events), len(exact_events))
-    for e, f in zip(exact_events, float_events):
-        assert f.kind == e.kind, (e, f)
-        assert close(f.time, e.time, rel) and close(f.x, e.x, rel), (e, f)
+def floated(kw):
+    """Simulation keyword arguments (r0, inflow, pile) with every number passed through float()."""
+    out = {}
+    for key, val in kw.items():
+        out[key] = float(val) if key == "r0" else [tuple(float(c) for c in p) for p in val]
+    return out
+
+
+def agree(exact_events, float_events, rel=1e-9):
+    """The float events are the exact ones: same count, and at each instant the same kinds at the
+    same places to ``rel`` (relative to the run's time span); events at (nearly) equal times may
+    come in either order."""
+    assert len(exact_events) == len(float_events)
+    scale = 1 + max(abs(float(e.time)) for e in exact_events) if exact_events else 1
+    i = 0
+    while i < len(exact_events):
+        t = float(exact_events[i].time)
+        j = i
+        while j < len(exact_events) and abs(float(exact_events[j].time) - t) <= rel * scale:
+            j += 1
+        group = sorted((e.kind.value, float(e.x)) for e in exact_events[i:j])
+        fgroup = sorted((f.kind.value, f.x) for f in float_events[i:j])
+        assert [k for k, _ in group] == [k for k, _ in fgroup], (i, group, fgroup)
+        for (_, xe), (_, xf) in zip(group, fgroup):
+            assert abs(xe - xf) <= rel * scale, (i, group, fgroup)
+        for f in float_events[i:j]:
+            assert isinstance(f.time, float) and abs(f.time - t) <= rel * scale
+        i = j

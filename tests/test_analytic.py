@@ -15,7 +15,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from thickflow_events import analytic
@@ -409,12 +409,17 @@ def test_mass_is_the_integral_of_r_plus_h(p, m, u):
 
 @SETTINGS
 @given(params, st.integers(min_value=0, max_value=6), unit)
+@example(p=(F(1, 10), F(5, 14), F(1, 10), F(1, 10)), m=5, u=F(7, 37))     # t = t_{2m} exactly
 def test_breakpoints_are_the_characteristic_lines(p, m, u):
-    """breakpoints(t) lists front, the one live break line, and the wall: those of the Fig. 2 picture."""
+    """breakpoints(t) lists front, the one live break line, and the wall: those of the Fig. 2 picture;
+    at t_{2m} the uphill break is at the wall and the downhill one leaves it, so the line is the wall."""
     s = sol(p)
     t = t_in_segment(s, m, u)
     assert s.breakpoints(t) == lines(s, t)
-    assert len(s.breakpoints(t)) == (2 if m == 0 else 3)
+    at_wall = m >= 1 and t == s.event_time(2 * m)
+    assert len(s.breakpoints(t)) == (2 if m == 0 or at_wall else 3)
+    if m >= 1:
+        assert s.breakpoints(t)[0] == s.front(t) and s.breakpoints(t)[-1] == 0
 
 
 @SETTINGS

@@ -7,7 +7,8 @@ import pytest
 
 import thickflow_events as tfe
 
-M = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+from helpers import PAPER
+
 SCENARIOS = {
     "paper": dict(r0=1),
     "critical pile (retreat)": dict(r0=1, pile=[(-4, 0), (0, 2)]),
@@ -22,7 +23,7 @@ SCENARIOS = {
 @pytest.mark.parametrize("cut", [1, 4, 9, 17])
 def test_resume_gives_the_same_event_stream(name, cut):
     """Resuming mid-run from JSON gives exactly the events and profiles of the uninterrupted run."""
-    a = tfe.Simulation(M, **SCENARIOS[name])
+    a = tfe.Simulation(PAPER, **SCENARIOS[name])
     a.run_events(cut)
     b = tfe.Simulation.from_json(a.to_json())
     assert b.time == a.time and b.event_count == a.event_count and b.mass() == a.mass()
@@ -45,7 +46,7 @@ def test_resume_in_float_mode_is_bit_identical():
 
 def test_resume_from_the_fast_path():
     """A run on the fast path checkpoints and resumes (back onto the fast path) with the same events."""
-    a = tfe.Simulation(M, r0=1)
+    a = tfe.Simulation(PAPER, r0=1)
     a.run_events(50)
     assert a._in_fast
     b = tfe.Simulation.from_json(a.to_json())
@@ -54,7 +55,7 @@ def test_resume_from_the_fast_path():
 
 def test_the_json_is_versioned_and_exact():
     """The checkpoint names its format and version, and writes exact values as 'p/q' strings."""
-    sim = tfe.Simulation(M, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     sim.run_events(3)
     data = json.loads(sim.to_json())
     assert data["format"] == "thickflow_events.checkpoint" and data["version"] == 2
@@ -62,7 +63,7 @@ def test_the_json_is_versioned_and_exact():
 
 
 def good():
-    sim = tfe.Simulation(M, inflow=[(0, 1), (15, 1), (15, F(1, 5))])
+    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (15, 1), (15, F(1, 5))])
     sim.run_events(5)
     return json.loads(sim.to_json())
 
@@ -123,7 +124,7 @@ def test_a_queue_that_does_not_match_the_state_is_refused():
 
 def test_speeds_are_not_saved_but_recomputed_by_the_laws():
     """A checkpoint holds anchors and regimes, never speeds: the laws give them again on load."""
-    sim = tfe.Simulation(M, inflow=[(0, 1), (15, 1), (15, F(1, 5))])
+    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (15, 1), (15, F(1, 5))])
     sim.run_events(5)
     data = json.loads(sim.to_json())
     assert all("speed" not in z["lower"] for z in data["zones"])
@@ -149,7 +150,7 @@ def test_not_json_is_refused():
 def test_history_runs_are_not_checkpointed_silently():
     """to_json on a run with history=True refuses rather than dropping the history."""
     with pytest.raises(ValueError, match="history"):
-        tfe.Simulation(M, r0=1, history=True).to_json()
+        tfe.Simulation(PAPER, r0=1, history=True).to_json()
 
 
 def test_every_float_checkpoint_of_a_long_run_loads():

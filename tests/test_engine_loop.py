@@ -10,7 +10,7 @@ import thickflow_events as tfe
 from thickflow_events import boundaries
 from thickflow_events.events import Regime
 
-M = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+from helpers import PAPER
 
 
 @contextmanager
@@ -37,14 +37,14 @@ CLOSED_CELLS = [
 @pytest.mark.parametrize("inflow,until,when", CLOSED_CELLS)
 def test_a_jump_reaching_a_closed_wall_that_cannot_hold_is_refused_not_looped(inflow, until, when):
     """A regime-A front that reaches a closed wall while R_x < k theta_f is refused at that instant, by name."""
-    sim = tfe.Simulation(M, inflow=inflow, far=tfe.ClosedWall(at=-2))
+    sim = tfe.Simulation(PAPER, inflow=inflow, far=tfe.ClosedWall(at=-2))
     with no_hang(), pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.run_until(until)
     assert info.value.time == when and info.value.x == -2 and "closed wall" in info.value.law
 
 
 @pytest.mark.parametrize("kwargs,when", [
-    (dict(model=M, inflow=[(0, 1), (10, 1), (11, 0)], far=tfe.ClosedWall(at=-2)), F(3620, 231)),
+    (dict(model=PAPER, inflow=[(0, 1), (10, 1), (11, 0)], far=tfe.ClosedWall(at=-2)), F(3620, 231)),
     (dict(model=tfe.ThickFlow(F(3, 1000), F(1, 1000), 100), inflow=[(0, 1), (F(16, 3), 0)],
           pile=[(F(-1, 250), F(818, 25)), (F(-3, 2500), 33), (0, F(159, 5))], far=tfe.ClosedWall(at=F(-1, 250))),
      F(199, 75)),
@@ -68,7 +68,7 @@ def test_a_lack_of_progress_is_an_error_naming_the_kinds(monkeypatch):
         emitted, touched = front.settle(state, t)
         return emitted, touched, (self,)
     monkeypatch.setattr(boundaries.ClosedWallBoundary, "settle", settle_into_a_front)
-    sim = tfe.Simulation(M, inflow=[(0, 1), (10, 0)], far=tfe.ClosedWall(at=-2))
+    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (10, 0)], far=tfe.ClosedWall(at=-2))
     with no_hang(), pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.run_until(F(20))
     assert info.value.time == F(20, 3) and "front_at_closed_wall" in info.value.detail
@@ -142,7 +142,7 @@ def test_float_event_just_after_a_decay_does_not_crash_the_run():
 def test_float_open_edge_reaches_its_steady_state_when_exact_does():
     """A downhill break leaving over the edge re-emits the same slope: no spurious break, no late steady state."""
     kw = dict(inflow=[(0, 2), (10, 2), (20, 0), (25, 0), (25, 1), (40, 3)])
-    exact = [e for e in tfe.Simulation(M, **kw, far=tfe.OpenEdge(at=-12)).events()]
+    exact = [e for e in tfe.Simulation(PAPER, **kw, far=tfe.OpenEdge(at=-12)).events()]
     approx = [e for e in tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), far=tfe.OpenEdge(at=-12.0),
                                         inflow=[(float(a), float(b)) for a, b in kw["inflow"]]).events()]
     assert [e.kind for e in approx] == [e.kind for e in exact]

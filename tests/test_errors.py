@@ -8,7 +8,7 @@ import pytest
 import thickflow_events as tfe
 from thickflow_events.engine import EventKind
 
-EXACT = tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+from helpers import PAPER
 
 
 @pytest.mark.parametrize("name", ["v", "v_u", "theta_f"])
@@ -27,7 +27,7 @@ def test_bad_model_parameter_is_a_value_error_naming_it(name, bad):
 @pytest.mark.parametrize("bad", [-1, 0, math.nan, math.inf])
 def test_bad_r0_is_a_value_error_naming_it(bad):
     """A non-positive or non-finite r0 raises ValueError naming r0 and its value."""
-    model = EXACT if isinstance(bad, int) else tfe.ThickFlow(0.3, 1.0, 0.5)
+    model = PAPER if isinstance(bad, int) else tfe.ThickFlow(0.3, 1.0, 0.5)
     with pytest.raises(ValueError) as info:
         tfe.Simulation(model, r0=bad)
     assert "r0" in str(info.value) and repr(bad) in str(info.value)
@@ -35,7 +35,7 @@ def test_bad_r0_is_a_value_error_naming_it(bad):
 
 def test_float_time_in_exact_run_is_a_type_error_with_the_fix():
     """run_until(2.5) in an exact run raises TypeError naming the argument and suggesting Fraction('2.5')."""
-    sim = tfe.Simulation(EXACT, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     with pytest.raises(TypeError) as info:
         sim.run_until(2.5)
     assert "Fraction('2.5')" in str(info.value) and "t " in str(info.value)
@@ -45,12 +45,12 @@ def test_float_time_in_exact_run_is_a_type_error_with_the_fix():
 def test_float_r0_in_exact_model_is_a_type_error():
     """A float r0 with an exact model raises TypeError suggesting a Fraction."""
     with pytest.raises(TypeError, match=r"r0 .*Fraction\('0.5'\)"):
-        tfe.Simulation(EXACT, r0=0.5)
+        tfe.Simulation(PAPER, r0=0.5)
 
 
 def test_float_place_in_exact_run_is_a_type_error():
     """sim.h(-1.5) in an exact run raises TypeError suggesting Fraction('-1.5')."""
-    sim = tfe.Simulation(EXACT, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     with pytest.raises(TypeError, match=r"Fraction\('-1.5'\)"):
         sim.h(-1.5)
 
@@ -77,7 +77,7 @@ def test_non_numbers_are_type_errors(bad):
 
 def test_time_only_moves_forward():
     """run_until(t) with t before the current time raises ValueError showing both times."""
-    sim = tfe.Simulation(EXACT, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     sim.run_until(Fraction(10))
     with pytest.raises(ValueError) as info:
         sim.run_until(Fraction(9))
@@ -87,7 +87,7 @@ def test_time_only_moves_forward():
 
 def test_place_right_of_the_wall_is_refused():
     """h(x) for x > 0 raises ValueError: the domain ends at the inflow wall."""
-    sim = tfe.Simulation(EXACT, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     with pytest.raises(ValueError, match="x must be <= 0"):
         sim.h(Fraction(1))
 
@@ -101,16 +101,16 @@ def test_model_must_be_a_thickflow():
 def test_run_events_needs_a_whole_number():
     """run_events(-1) raises ValueError naming n."""
     with pytest.raises(ValueError, match="n must be"):
-        tfe.Simulation(EXACT, r0=1).run_events(-1)
+        tfe.Simulation(PAPER, r0=1).run_events(-1)
 
 
 def test_unsupported_state_names_time_place_and_law():
     """A state the laws do not cover raises UnsupportedRegimeError with the time, the place and the law."""
-    sim = tfe.Simulation(EXACT, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     # corrupt the arriving downhill slope so the switch to regime B would retreat (R_x <= k theta_f)
     down = sim.state.zones[0].down
     slope, b, _ = down.segments[0]
-    down.segments[0] = (Fraction(-1), b, Fraction(-1) - EXACT.k * EXACT.theta_f)
+    down.segments[0] = (Fraction(-1), b, Fraction(-1) - PAPER.k * PAPER.theta_f)
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.step()
     err = info.value
@@ -122,7 +122,7 @@ def test_unsupported_state_names_time_place_and_law():
 def test_model_is_immutable():
     """ThickFlow parameters cannot be changed after construction."""
     with pytest.raises(AttributeError):
-        EXACT.v = 1
+        PAPER.v = 1
 
 
 def test_event_kinds_have_a_fixed_tie_order():

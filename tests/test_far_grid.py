@@ -21,12 +21,8 @@ Scenarios, all with the paper's parameters v = 3/10, v_u = 1, theta_f = 1/2 and 
 """
 
 import functools
-import os
-import sys
 from dataclasses import dataclass
 from fractions import Fraction as F
-
-sys.path.insert(0, os.path.dirname(__file__))
 
 import numpy as np
 import pytest
@@ -34,12 +30,11 @@ import pytest
 import thickflow_events as tfe
 
 from grid_solver import GridSolver
+from helpers import PAPER, assert_converges, step_through
 
-PAPER = tfe.ThickFlow(v=F(3, 10), v_u=1, theta_f=F(1, 2))
 V, VU, THETA, K = PAPER.v, PAPER.v_u, PAPER.theta_f, PAPER.v_u / (PAPER.v + PAPER.v_u)
 R0 = 1
 THETA_F = float(THETA)
-FALL = 0.9           # each halving of dx must cut an error to at most FALL times its value
 POUR = ((0, 1),)     # constant inflow r0 = 1
 
 # resolutions: dx = L / n
@@ -86,12 +81,7 @@ def _engine_run(kind, L, schedule, snaps, samples):
     events, out, sig = [], {}, {}
     rate = V * R0 / L
     for t in sorted(set(snaps) | set(samples)):
-        while sim.next_event_time() is not None and sim.next_event_time() <= t:
-            before = sim.regime
-            ev = sim.step()
-            if ev is not None:
-                events.append((ev.kind.value, ev.time, ev.x, before))
-        sim.run_until(t)
+        step_through(sim, t, lambda ev, before: events.append((ev.kind.value, ev.time, ev.x, before)))
         r, h = sim.profiles()
         if t in snaps:
             out[t] = dict(r=r, h=h, outflow=sim.outflow(), rate=sim.outflow_rate(), mass=sim.mass(),
@@ -134,15 +124,6 @@ def _grid_run(kind, L, n, schedule, snaps, samples):
 def l1(values, f, grid):
     """L1 distance over [-L, 0] between grid cell values and the exact function f at the centres."""
     return float(np.sum(np.abs(values - f(grid.x))) * grid.dx)
-
-
-def assert_converges(errors, tol, what, fall=FALL, slack=0.0):
-    """Each halving of dx cuts the error to ``fall`` times its value (plus ``slack``), and the
-    finest error is below ``tol``."""
-    for a, b in zip(errors, errors[1:]):
-        assert b <= fall * a + slack, (
-            f"{what}: error {b:.4g} did not fall below {fall} x {a:.4g}; errors at 3 resolutions: {errors}")
-    assert errors[-1] <= tol, f"{what}: finest error {errors[-1]:.4g} above the tolerance {tol}; {errors}"
 
 
 def profile_errors(kind, L, res, snaps, times, schedule=POUR, samples=()):
@@ -243,7 +224,6 @@ def test_open_edge_steady_state():
     assert max(eh) <= 1e-9, f"h should be steady from t_edge + L/v_u on in the grid too: {eh}"
     assert_converges(er, 0.001, "open edge: L1 of r - r0 summed over t_ss, t_ss + 2")
     assert max(late) <= 1e-9, f"the grid is not steady at t = 150: {late}"
-
 
 
 # -- 2, 3. the closed wall: L = 2 (regime-A arrival) and L = 5 (regime-B arrival) --------------

@@ -7,10 +7,7 @@ from hypothesis import given
 import thickflow_events as tfe
 
 from conftest import paper_parameters
-
-
-def close(a, b, rel=1e-9):
-    return abs(a - b) <= rel * max(1.0, abs(float(b)))
+from helpers import close
 
 
 @given(paper_parameters())

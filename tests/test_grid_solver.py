@@ -6,11 +6,6 @@ and reproduce the far-boundary behaviour of MODEL.md 3.5. Nothing here imports t
 the closed forms are written out inline.
 """
 
-import os
-import sys
-
-sys.path.insert(0, os.path.dirname(__file__))
-
 import numpy as np
 import pytest
 from hypothesis import given, settings

@@ -21,13 +21,9 @@ scenarios draw random sub-critical piles and stop/ramp schedules (``tests/scenar
 """
 
 import functools
-import os
 import random
-import sys
 from dataclasses import dataclass
 from fractions import Fraction as F
-
-sys.path.insert(0, os.path.dirname(__file__))
 
 import numpy as np
 import pytest
@@ -39,11 +35,10 @@ from thickflow_events import laws
 
 import scenarios
 from grid_solver import GridSolver
+from helpers import PAPER, assert_converges, step_through
 
 # The paper's parameters: v / v_u = 0.3.
-PAPER = tfe.ThickFlow(v=F(3, 10), v_u=1, theta_f=F(1, 2))
 RESOLUTIONS = (800, 1600, 3200)
-FALL = 0.9          # each halving of dx must cut the error to at most FALL times its value
 
 
 # -- running both solvers ---------------------------------------------------------------------
@@ -79,10 +74,7 @@ def run_engine(model, kw, times):
     snaps, fronts = [], set()
     for t in times:
         t = F(t)
-        while sim.next_event_time() is not None and sim.next_event_time() <= t:
-            if sim.step() is not None:
-                fronts.update((z.lower.regime, z.lower.speed) for z in sim.state.zones)
-        sim.run_until(t)
+        step_through(sim, t, lambda ev, before: fronts.update((z.lower.regime, z.lower.speed) for z in sim.state.zones))
         r, h = sim.profiles()
         snaps.append(Snapshot(t, r, h, tuple(sim.zones()), sim.regime))
     x_min = min([0.0] + [float(x) for p in sim.boundary_paths() for _, x in p.points])
@@ -158,17 +150,6 @@ def compare(run, grid, L, threshold):
 def total(errors, key):
     """One metric summed over the snapshot times."""
     return float(sum(e[key] for e in errors))
-
-
-def assert_converges(errors, tol, what, slack=(), fall=FALL):
-    """Each halving of dx cuts the error to ``fall`` times its value or better (plus ``slack``), and
-    the finest error is below ``tol``."""
-    slack = list(slack) or [0.0] * len(errors)
-    for i, (a, b) in enumerate(zip(errors, errors[1:])):
-        assert b <= fall * a + slack[i + 1], (
-            f"{what}: error {b:.4g} did not fall below {fall} x {a:.4g} + {slack[i + 1]:.3g}; "
-            f"errors at {len(errors)} resolutions: {errors}")
-    assert errors[-1] <= tol, f"{what}: finest error {errors[-1]:.4g} above the tolerance {tol}; {errors}"
 
 
 # -- the named scenarios ----------------------------------------------------------------------

@@ -9,13 +9,13 @@ import pytest
 import thickflow_events as tfe
 from thickflow_events.analytic import PouringSolution
 
-M = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+from helpers import PAPER
 
 
 def test_stride_sampling_is_exact_and_matches_the_closed_forms():
     """record(..., every=2) samples after every wall event: times t_2m and heights h(0, t_2m) exactly."""
-    sim = tfe.Simulation(M, r0=1)
-    sol = PouringSolution.from_model(M, 1)
+    sim = tfe.Simulation(PAPER, r0=1)
+    sol = PouringSolution.from_model(PAPER, 1)
     out = tfe.record(sim, events=40, every=2)
     assert out["time"].dtype == object and len(out["time"]) == 20
     assert list(out["time"]) == [sol.event_time(2 * m) for m in range(1, 21)]
@@ -36,7 +36,7 @@ def test_log_sampling_and_float_arrays():
 
 def test_until_samples_the_end():
     """record(..., until=T) runs to T and samples there too."""
-    sim = tfe.Simulation(M, r0=1)
+    sim = tfe.Simulation(PAPER, r0=1)
     out = tfe.record(sim, until=F(100), every=1000)
     assert list(out["time"]) == [F(100)] and sim.time == 100
 
@@ -46,13 +46,13 @@ def test_until_samples_the_end():
 def test_bad_arguments_are_value_errors(kw):
     """record refuses missing or conflicting spans, bad strides and unknown observables."""
     with pytest.raises(ValueError):
-        tfe.record(tfe.Simulation(M, r0=1), **kw)
+        tfe.record(tfe.Simulation(PAPER, r0=1), **kw)
 
 
 def test_long_time_laws_over_a_hundred_thousand_periods():
     """Over 10^5 exact periods theta_f - theta ~ (v/v_u) sqrt(r0/(2 v theta_f t)) theta_f and x ~ -sqrt(2 v r0 t/theta_f)."""
-    v, v_u, theta_f, r0 = M.v, M.v_u, M.theta_f, F(1)
-    sim = tfe.Simulation(M, r0=r0)
+    v, v_u, theta_f, r0 = PAPER.v, PAPER.v_u, PAPER.theta_f, F(1)
+    sim = tfe.Simulation(PAPER, r0=r0)
     out = tfe.record(sim, events=2 * 10**5, every=20, observables=("index", "time", "front", "slope_wall"))
     even = [i for i, n in enumerate(out["index"]) if n in (20, 200, 2000, 20000, 200000)]
     assert len(even) == 5

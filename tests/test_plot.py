@@ -13,8 +13,9 @@ import thickflow_events as tfe
 from thickflow_events import plot
 from thickflow_events.analytic import PouringSolution
 
+from helpers import PAPER
+
 V, V_U, THETA, R0 = Fraction(3, 10), Fraction(1), Fraction(1, 2), Fraction(1)
-MODEL = tfe.ThickFlow(V, V_U, THETA)
 SOL = PouringSolution(V, V_U, THETA, R0)
 
 
@@ -64,7 +65,7 @@ def test_polyline_is_exact_and_keeps_both_sides_of_a_jump():
 
 def test_break_and_boundary_paths_follow_the_closed_forms():
     """The break paths start and end at the paper's events; the front's path lies on eq. (6)."""
-    sim = tfe.Simulation(MODEL, r0=R0, history=True)
+    sim = tfe.Simulation(PAPER, r0=R0, history=True)
     sim.run_until(Fraction(200))
     paths = plot.break_paths(sim)
     up = [p for p in paths if p.family == "uphill"]
@@ -85,7 +86,7 @@ def test_break_and_boundary_paths_follow_the_closed_forms():
 
 def test_break_paths_need_the_history():
     """Without history=True the paths cannot be had; the error says how to get them."""
-    sim = tfe.Simulation(MODEL, r0=R0)
+    sim = tfe.Simulation(PAPER, r0=R0)
     with pytest.raises(ValueError, match="history=True"):
         plot.break_paths(sim)
     with pytest.raises(ValueError, match="history=True"):
@@ -95,7 +96,7 @@ def test_break_paths_need_the_history():
 @pytest.mark.parametrize("periods", [1, 4])
 def test_figure2_lines_are_the_exact_characteristics(periods):
     """Fig. 2: N solid uphill and N dashed downhill lines whose end points are the exact events."""
-    fig = plot.figure2(MODEL, R0, periods=periods)
+    fig = plot.figure2(PAPER, R0, periods=periods)
     up, down = lines(fig, "uphill"), lines(fig, "downhill")
     assert len(up) == len(down) == periods
     assert {line.get_linestyle() for line in up} == {"-"}
@@ -117,7 +118,7 @@ def test_figure2_lines_are_the_exact_characteristics(periods):
 
 def test_figure2_transposed_swaps_the_axes():
     """transpose=True draws t horizontally and x vertically, the same segments."""
-    straight, turned = plot.figure2(MODEL, R0, periods=2), plot.figure2(MODEL, R0, periods=2, transpose=True)
+    straight, turned = plot.figure2(PAPER, R0, periods=2), plot.figure2(PAPER, R0, periods=2, transpose=True)
     a = sorted(data(line) for line in lines(straight, "uphill"))
     b = sorted(tuple(reversed(data(line))) for line in lines(turned, "uphill"))
     assert a == b and len(a) == 2
@@ -126,7 +127,7 @@ def test_figure2_transposed_swaps_the_axes():
 
 def test_figure2_in_float_mode():
     """A float model draws the same picture to rounding."""
-    exact = plot.figure2(MODEL, R0, periods=2)
+    exact = plot.figure2(PAPER, R0, periods=2)
     floats = plot.figure2(tfe.ThickFlow(0.3, 1.0, 0.5), 1.0, periods=2)
     for a, b in zip(sorted(data(line) for line in lines(exact, "uphill")),
                     sorted(data(line) for line in lines(floats, "uphill"))):
@@ -135,7 +136,7 @@ def test_figure2_in_float_mode():
 
 def test_spacetime_shades_the_rolling_zone_exactly():
     """The zone patches are trapezoids whose lower corners lie on the exact front path."""
-    sim = tfe.Simulation(MODEL, r0=R0, history=True)
+    sim = tfe.Simulation(PAPER, r0=R0, history=True)
     rec = plot.record_spacetime(sim, Fraction(100))
     assert rec.t_end == 100 == sim.time
     assert len(rec.zones) == len(rec.events) + 1
@@ -152,7 +153,7 @@ def test_spacetime_shades_the_rolling_zone_exactly():
 def test_spacetime_accepts_a_simulation_or_a_factory():
     """spacetime takes a SpaceTime, a Simulation (recorded with until/events) or a factory; same lines."""
     def factory():
-        return tfe.Simulation(MODEL, r0=R0, history=True)
+        return tfe.Simulation(PAPER, r0=R0, history=True)
 
     a = plot.spacetime(factory(), events=5, mark_events=True)
     b = plot.spacetime(factory, events=5)
@@ -168,12 +169,12 @@ def test_spacetime_accepts_a_simulation_or_a_factory():
 
 def test_figure1_draws_the_exact_profiles_at_the_five_stages():
     """Fig. 1: five panels at the engine's stage times, each with the exact r and h vertices."""
-    times = plot.stage_times(MODEL, R0)
+    times = plot.stage_times(PAPER, R0)
     t1, t2, t3 = (SOL.event_time(n) for n in (1, 2, 3))
     assert times == [t1 / 2, t1, (t1 + t2) / 2, t2, (t2 + t3) / 2]
-    fig = plot.figure1(MODEL, R0)
+    fig = plot.figure1(PAPER, R0)
     assert len(fig.axes) == 5
-    sim = tfe.Simulation(MODEL, r0=R0)
+    sim = tfe.Simulation(PAPER, r0=R0)
     for ax, t in zip(fig.axes, times):
         sim.run_until(t)
         r, h = sim.profiles()
@@ -189,20 +190,20 @@ def test_figure1_draws_the_exact_profiles_at_the_five_stages():
 
 def test_figure1_other_periods():
     """period=m shows t_{2m-2} .. t_{2m+1}; a bad period is refused."""
-    assert plot.stage_times(MODEL, R0, period=3)[1] == SOL.event_time(5)
-    assert len(plot.figure1(MODEL, R0, period=2).axes) == 5
+    assert plot.stage_times(PAPER, R0, period=3)[1] == SOL.event_time(5)
+    assert len(plot.figure1(PAPER, R0, period=2).axes) == 5
     with pytest.raises(ValueError, match="period"):
-        plot.figure1(MODEL, R0, period=0)
+        plot.figure1(PAPER, R0, period=0)
 
 
 def test_figure3_slopes_are_eq_12_with_two_slope_spans():
     """Fig. 3: the measured slopes are eq. (12) on t_{2m-3} < t < t_{2m}; two-slope spans are shaded."""
     n = 5
-    runs, two = plot.slope_runs(MODEL, R0, periods=n)
+    runs, two = plot.slope_runs(PAPER, R0, periods=n)
     assert [s for s, _, _ in runs] == [SOL.slope(m) for m in range(1, n + 2)]
     assert [(a, b) for _, a, b in runs[:n]] == [(SOL.event_time(max(2 * m - 3, 0)), SOL.event_time(2 * m)) for m in range(1, n + 1)]
     assert two == [(SOL.event_time(2 * m - 1), SOL.event_time(2 * m)) for m in range(1, n + 1)]
-    fig = plot.figure3(MODEL, R0, periods=n, asymptote=True)
+    fig = plot.figure3(PAPER, R0, periods=n, asymptote=True)
     slope_lines = lines(fig, "slope")
     assert [data(line)[1][0] for line in slope_lines] == [float(SOL.slope(m) / THETA) for m in range(1, n + 2)]
     spans = [p for p in fig.axes[0].patches if p.get_gid() == "two slopes"]
@@ -212,12 +213,12 @@ def test_figure3_slopes_are_eq_12_with_two_slope_spans():
 
 def test_profiles_at_draws_each_time():
     """profiles_at: one h and one r line per time, through the exact vertices at that time."""
-    sim = tfe.Simulation(MODEL, r0=R0)
+    sim = tfe.Simulation(PAPER, r0=R0)
     times = [Fraction(40), Fraction(5), Fraction(12)]
     fig = plot.profiles_at(sim, times)
     ax_h, ax_r = fig.axes
     assert len(lines(ax_h, "h")) == len(lines(ax_r, "r")) == 3
-    check = tfe.Simulation(MODEL, r0=R0)
+    check = tfe.Simulation(PAPER, r0=R0)
     for line_h, line_r, t in zip(lines(ax_h, "h"), lines(ax_r, "r"), sorted(times)):
         check.run_until(t)
         r, h = check.profiles()
@@ -226,13 +227,13 @@ def test_profiles_at_draws_each_time():
         assert data(line_r) == exact_polyline(r, a, Fraction(0))
     assert sim.time == 40
     with pytest.raises(TypeError, match="float"):
-        plot.profiles_at(tfe.Simulation(MODEL, r0=R0), [2.5])
+        plot.profiles_at(tfe.Simulation(PAPER, r0=R0), [2.5])
 
 
 def test_layers_figure_fills_one_layer_per_isochrone():
     """The layers figure: one filled layer per stall time, toes at -m lambda, surface the final h."""
     periods = 4
-    fig = plot.layers_figure(MODEL, R0, periods=periods)
+    fig = plot.layers_figure(PAPER, R0, periods=periods)
     ax = fig.axes[0]
     layers = [p for p in ax.patches if p.get_gid() == "layer"]
     assert len(layers) == periods + 1
@@ -245,13 +246,13 @@ def test_layers_figure_fills_one_layer_per_isochrone():
     assert ys[-1] == float(SOL.h(0, t_end))
     colours = [tuple(p.get_facecolor()) for p in layers]
     assert len(set(colours)) == len(colours)           # coloured by deposition time
-    custom = plot.layers_figure(MODEL, R0, times=[Fraction(10), Fraction(3)])
+    custom = plot.layers_figure(PAPER, R0, times=[Fraction(10), Fraction(3)])
     assert len([p for p in custom.axes[0].patches if p.get_gid() == "layer"]) == 2
 
 
 def test_save_writes_real_png_and_svg(tmp_path):
     """save() writes a valid PNG or SVG of some size, chosen by the suffix; other suffixes are refused."""
-    fig = plot.figure2(MODEL, R0, periods=2)
+    fig = plot.figure2(PAPER, R0, periods=2)
     png, svg = tmp_path / "f.png", tmp_path / "f.svg"
     plot.save(fig, png)
     plot.save(fig, svg)
@@ -267,7 +268,7 @@ def test_spacetime_is_generic_over_zones_and_boundaries():
     """With pouring stopped and restarted (a tail, a frozen zone, a new zone), the shaded trapezoids
     are exactly the engine's rolling zones at any time inside them, and every boundary is drawn."""
     def factory():
-        return tfe.Simulation(MODEL, inflow=[(0, 1), (40, 1), (40, 0), (60, 0), (60, 2)], history=True)
+        return tfe.Simulation(PAPER, inflow=[(0, 1), (40, 1), (40, 0), (60, 0), (60, 2)], history=True)
 
     rec = plot.record_spacetime(factory(), Fraction(120))
     kinds = {b.kind for b in rec.boundaries}

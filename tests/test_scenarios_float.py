@@ -7,6 +7,7 @@ from hypothesis import given, settings, strategies as st
 
 import thickflow_events as tfe
 
+from helpers import agree, floated
 from scenarios import random_inflow, random_model_args, random_pile
 
 SCENARIOS = {
@@ -18,33 +19,6 @@ SCENARIOS = {
     "ramp up": dict(inflow=[(0, Fraction(1, 2)), (30, 2)]),
     "pile": dict(r0=1, pile=[(-6, 0), (-4, Fraction(1, 2)), (-1, 1), (0, Fraction(3, 2))]),
 }
-
-
-def floated(kw):
-    out = {}
-    for key, val in kw.items():
-        out[key] = float(val) if key == "r0" else [tuple(float(c) for c in p) for p in val]
-    return out
-
-
-def agree(exact_events, float_events, rel=1e-9):
-    """Pair the events in order; events at (nearly) equal times may come in either order."""
-    assert len(exact_events) == len(float_events)
-    scale = 1 + max(abs(float(e.time)) for e in exact_events) if exact_events else 1
-    i = 0
-    while i < len(exact_events):
-        t = float(exact_events[i].time)
-        j = i
-        while j < len(exact_events) and abs(float(exact_events[j].time) - t) <= rel * scale:
-            j += 1
-        group = sorted((e.kind.value, float(e.x)) for e in exact_events[i:j])
-        fgroup = sorted((f.kind.value, f.x) for f in float_events[i:j])
-        assert [k for k, _ in group] == [k for k, _ in fgroup], (i, group, fgroup)
-        for (_, xe), (_, xf) in zip(group, fgroup):
-            assert abs(xe - xf) <= rel * scale, (i, group, fgroup)
-        for f in float_events[i:j]:
-            assert isinstance(f.time, float) and abs(f.time - t) <= rel * scale
-        i = j
 
 
 def run_pair(model_args, kw, n=40):
