@@ -1,4 +1,8 @@
-"""Shared test helpers: Hypothesis strategies for exact parameters, and a registered profile."""
+"""Shared test fixtures: Hypothesis strategies for exact parameters, and the Hypothesis profiles.
+
+Profiles: ``default``; ``thorough`` (1000 examples); ``ci`` (derandomized, loaded when ``CI`` is
+set) and ``ci-random`` (fresh examples): ``HYPOTHESIS_PROFILE=ci-random pytest``. The shared
+pieces of the tests themselves are in ``helpers.py``."""
 
 import os
 from fractions import Fraction
@@ -9,7 +13,14 @@ settings.register_profile(
     "default", deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile(
     "thorough", deadline=None, max_examples=1000, suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+# CI runs the suite twice: "ci" is derandomized (the same examples on every run, so a failure
+# reproduces), "ci-random" draws new ones each time; both print the blob that replays a failure
+# (@reproduce_failure), so a bug found by chance is not lost.
+settings.register_profile(
+    "ci", parent=settings.get_profile("default"), derandomize=True, database=None, print_blob=True)
+settings.register_profile(
+    "ci-random", parent=settings.get_profile("default"), print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "default"))
 
 
 def positive_rationals(lo=Fraction(1, 10), hi=Fraction(10), denominator=20):

@@ -1,6 +1,8 @@
 """The thickflow command line."""
 
 import json
+import os
+import shutil
 import subprocess
 import sys
 from fractions import Fraction
@@ -52,11 +54,16 @@ def test_bad_values_exit_with_code_2_naming_them(capsys, argv, word):
     assert word in capsys.readouterr().err
 
 
-def test_console_script_is_installed():
-    """The `thickflow` console script runs the main job."""
-    proc = subprocess.run([sys.executable, "-m", "thickflow_events.cli", "run", "--periods", "1"],
-                          capture_output=True, text=True)
-    assert proc.returncode == 0 and "front_A_to_B" in proc.stdout
+def test_console_script_is_installed(capsys):
+    """The installed `thickflow` console script (next to this Python) runs the main job and prints
+    what `main` prints."""
+    here = os.path.dirname(sys.executable)
+    script = shutil.which("thickflow", path=here + os.pathsep + os.environ.get("PATH", ""))
+    assert script is not None, "the thickflow console script is not installed"
+    proc = subprocess.run([script, "run", "--periods", "1"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    code, out, _ = run(capsys, "run", "--periods", "1")
+    assert code == 0 and proc.stdout == out and "front_A_to_B" in out
 
 
 # --- thickflow figure -------------------------------------------------------------------------------

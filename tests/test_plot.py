@@ -1,10 +1,10 @@
 """Plots draw the engine's exact data: the lines are the exact events, the profiles its vertices."""
 
+import struct
 import subprocess
 import sys
 from fractions import Fraction
 
-import matplotlib
 import pytest
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
@@ -261,7 +261,8 @@ def test_save_writes_real_png_and_svg(tmp_path):
     assert "<svg" in text and text.count("<path") > 10
     with pytest.raises(ValueError, match=r"\.png or \.svg"):
         plot.save(fig, tmp_path / "f.jpg")
-    assert matplotlib.get_backend()  # any backend; saving never needed a display
+    width, height = struct.unpack(">II", png.read_bytes()[16:24])        # the PNG's IHDR chunk
+    assert (width, height) == tuple(round(d * 120) for d in fig.get_size_inches())   # saved at 120 dpi
 
 
 def test_spacetime_is_generic_over_zones_and_boundaries():

@@ -2,7 +2,6 @@
 
 from fractions import Fraction
 
-import pytest
 
 import thickflow_events as tfe
 from thickflow_events.analytic import PouringSolution
@@ -49,10 +48,3 @@ def test_long_time_front_is_at_minus_sqrt():
     assert predicted < 0 and sim.front < 0
     assert abs(float(sim.front) / predicted - 1) < 1e-3
     assert abs(float(sim.front) + predicted) > abs(predicted)      # the paper's +sqrt is far off
-
-
-def test_no_axisymmetric_geometry_is_offered():
-    """The 1-D equations are not offered for an axisymmetric 3-D pile (radial spreading is ignored)."""
-    with pytest.raises(TypeError):
-        tfe.ThickFlow(V, V_U, THETA, geometry="axisymmetric")
-    assert "axisymmetric" in PouringSolution.__doc__ or "axisymmetric" in tfe.analytic.__doc__

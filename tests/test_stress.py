@@ -43,6 +43,12 @@ def spoil(rng, pile, inflow, theta_f):
 
 def outcome(seed):
     """Run the scenario of this seed; return 'ok', 'unsupported' or 'invalid'; raise on a bug."""
+    return classify(seed)[0]
+
+
+def classify(seed):
+    """``(outcome, valid)`` for the scenario of this seed: whether it was meant to be valid, and
+    what the engine made of it ('ok', 'unsupported', 'invalid'); any other exception is raised."""
     rng = random.Random(seed)
     v, v_u, theta_f = random_model_args(rng)
     model = tfe.ThickFlow(v, v_u, theta_f)
@@ -61,16 +67,16 @@ def outcome(seed):
     except (ValueError, TypeError):
         if valid:
             raise
-        return "invalid"
+        return "invalid", valid
     except tfe.UnsupportedRegimeError:
-        return "unsupported"
+        return "unsupported", valid
     assert valid, f"seed {seed}: invalid input accepted: pile={pile} inflow={inflow}"
     try:
         sim.run_events(EVENTS)
     except tfe.UnsupportedRegimeError as exc:
         assert exc.time is not None and exc.x is not None and "MODEL.md" in exc.law
-        return "unsupported"
-    return "ok"
+        return "unsupported", valid
+    return "ok", valid
 
 
 def test_seeded_stress(request):
@@ -91,11 +97,14 @@ def test_seeded_stress(request):
 @settings(max_examples=300, deadline=None)
 @given(st.integers(min_value=0, max_value=2**63))
 def test_hypothesis_stress(seed):
-    """Hypothesis-drawn seeds: the same three outcomes, and nothing else."""
-    assert outcome(seed) in ("ok", "unsupported", "invalid")
+    """Hypothesis-drawn seeds: invalid input, and only that, is refused as invalid; valid input runs
+    checked after every event or stops where a law is missing."""
+    result, valid = classify(seed)
+    assert (result == "invalid") == (not valid), (seed, result, valid)
 
 
-@pytest.mark.parametrize("seed", [10757])
-def test_seeds_that_once_broke_the_engine(seed):
-    """Seeds that found bugs stay in the suite (10757: a zero-width break merged at a closed wall)."""
-    assert outcome(seed) in ("ok", "unsupported", "invalid")
+@pytest.mark.parametrize("seed,expected", [(10757, "ok")])
+def test_seeds_that_once_broke_the_engine(seed, expected):
+    """Seeds that found bugs stay in the suite, with the outcome they have now (10757: a zero-width
+    break merged at a closed wall; it runs its 60 events checked)."""
+    assert classify(seed) == (expected, True)
