@@ -93,12 +93,14 @@ def test_scaling_in_speeds(params, b):
 
 
 def test_check_detects_a_broken_state():
-    """check_state() fails when the state is corrupted (so the invariants are really checked)."""
+    """check_state(), which check=True runs, fails naming the invariant when the state is corrupted
+    (each invariant on its own: tests/test_check_invariants.py)."""
     import pytest
     sim = sim_for((Fraction(3, 10), 1, Fraction(1, 2), 1))
     sim.run_events(3)
+    check_state(sim)
     up = sim.state.zones[0].up
     slope, b, deficit = up.segments[0]
     up.segments[0] = (slope, b + 1, deficit)      # a made-up jump in h at the front
-    with pytest.raises(AssertionError):
+    with pytest.raises(tfe.InvariantError, match="^characteristics broken at t = 143/5"):
         check_state(sim)

@@ -89,7 +89,6 @@ def test_seeded_stress(request):
             tally[outcome(seed)] += 1
         except Exception as exc:                      # report the seed that broke it
             raise AssertionError(f"seed {seed}: {type(exc).__name__}: {exc}") from exc
-    assert sum(tally.values()) == count
     assert tally["ok"] >= 0.7 * count, tally          # the laws cover most random scenarios
     assert tally["invalid"] > 0
 
