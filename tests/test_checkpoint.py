@@ -153,6 +153,7 @@ def test_history_runs_are_not_checkpointed_silently():
         tfe.Simulation(PAPER, r0=1, history=True).to_json()
 
 
+@pytest.mark.slow
 def test_every_float_checkpoint_of_a_long_run_loads():
     """Checkpoints taken along 10^6 float events of the paper's run all load, and resume identically."""
     sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0)

@@ -191,6 +191,7 @@ def test_runner_reports_what_a_wrong_engine_does():
 #: The share of the scenarios that exact runs to the end which float may still refuse.
 FLOAT_REFUSALS = 0.05
 
+@pytest.mark.slow
 @pytest.mark.parametrize("which", SLICES)
 def test_no_hangs(which):
     """No run stalls: never more than 200 events at one time, and every run returns."""

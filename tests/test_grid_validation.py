@@ -428,6 +428,7 @@ def test_most_random_scenarios_are_supported():
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@pytest.mark.slow
 @given(seed=st.integers(0, 2 ** 32 - 1), random_model=st.booleans())
 @example(seed=199, random_model=False)   # detachment, retreat, tails A and B, freezing, restart
 @example(seed=75, random_model=True)     # detachment, retreat overtaking uphill breaks, freezing

@@ -25,6 +25,7 @@ def test_notebook_is_stripped(path):
             assert cell.get("execution_count") is None, f"cell {i} of {path.name} has an execution count"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_runs(path, monkeypatch):
     """Executing the notebook with nbclient (120 s per cell) raises no error: all its asserts hold."""

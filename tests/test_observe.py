@@ -49,6 +49,7 @@ def test_bad_arguments_are_value_errors(kw):
         tfe.record(tfe.Simulation(PAPER, r0=1), **kw)
 
 
+@pytest.mark.slow
 def test_long_time_laws_over_a_hundred_thousand_periods():
     """Over 10^5 exact periods theta_f - theta ~ (v/v_u) sqrt(r0/(2 v theta_f t)) theta_f and x ~ -sqrt(2 v r0 t/theta_f)."""
     v, v_u, theta_f, r0 = PAPER.v, PAPER.v_u, PAPER.theta_f, F(1)

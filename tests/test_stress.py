@@ -79,6 +79,7 @@ def classify(seed):
     return "ok", valid
 
 
+@pytest.mark.slow
 def test_seeded_stress(request):
     """Thousands of random scenarios: every one runs checked, or says unsupported, or rejects bad input."""
     seed0 = request.config.getoption("--stress-seed")
@@ -93,6 +94,7 @@ def test_seeded_stress(request):
     assert tally["invalid"] > 0
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(st.integers(min_value=0, max_value=2**63))
 def test_hypothesis_stress(seed):

@@ -355,14 +355,15 @@ def scenarios(exact=True, *, backend=None, ratio=None, max_pieces=3, max_pile_pi
     no cliff), and maybe (``far=True``) an open edge or a closed wall from ``far_boundaries``.
 
     What it guarantees: every scenario is a valid input (``Simulation`` accepts it), and avoids the
-    situations the laws are known to refuse: pouring that ramps up continuously from 0, cliffs in
-    the pile, near-critical slopes. It does not guarantee that a run stays inside the laws: a
-    drawn problem can still reach, later in the run, a state for which no law is written (for
-    instance a step of h that a closed wall reflects reaching a tail, or a regime-A front reaching
-    a closed wall while the inflow ramps down), and the run then raises ``UnsupportedRegimeError``
-    with the time, the place and the law. Tests that are about something else should catch it and
-    ``hypothesis.reject()`` (or ``assume``) such a draw; with the defaults it is a small share of
-    the draws, mostly with a closed wall (``far=False`` avoids nearly all of it).
+    situations the laws are known to refuse from the start: pouring that ramps up continuously from
+    0, cliffs in the pile, near-critical slopes. It does not guarantee that a run stays inside the
+    laws: a drawn problem can still reach, later in the run, a state for which no law is written,
+    and the run then raises ``UnsupportedRegimeError`` with the time, the place and the law. With
+    the defaults that is about 4% of the draws (measured over 1000): a regime-B tail left by a ramp
+    down to 0 with r_x = 0 just below it (MODEL.md 3.3, about 2%); a jump reaching a closed wall
+    while R_x < k theta_f, or a step of h that a closed wall reflects reaching a tail (MODEL.md 3.5,
+    about 2%, so ``far=False`` avoids half of them). Tests about something else should catch it
+    and ``hypothesis.reject()`` the draw.
 
     ``edge_cases=True`` adds near-critical and critical slopes, tiny pieces, stops and restarts
     close together, and far boundaries at the pile's foot or a hair from it: those are the draws

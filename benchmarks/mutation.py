@@ -1,0 +1,141 @@
+"""Mutation score of the physics: how many mutants of a module the fast subset of the tests kills.
+
+    pip install cosmic-ray
+    python benchmarks/mutation.py                          # laws.py, the fast subset
+    python benchmarks/mutation.py --module thickflow_events/boundaries.py --module thickflow_events/zone.py
+    python benchmarks/mutation.py --report-only            # the last session's report again
+
+Each module is mutated by cosmic-ray in a copy of the repository (the work tree is never touched),
+and every mutant is run against ``FAST_TESTS`` with the derandomized Hypothesis profile ``ci``,
+so a mutant is killed or not the same way on every run. Mutants that swap an arithmetic operator
+for a bitwise or shift operator fail on any rational at once (TypeError), so they are left out by
+default (``--all-operators`` runs them too). The report gives the score and every surviving
+mutant (file, line, operator, and the mutated line), and is written to
+``benchmarks/mutation-<module>.txt``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = pathlib.Path(__file__).resolve().parent
+REPO = HERE.parent
+
+#: The fast subset: the tests that run the laws directly or through short exact runs.
+FAST_TESTS = [
+    "tests/test_laws.py",
+    "tests/test_engine_paper.py",
+    "tests/test_scenarios.py",
+    "tests/test_far.py",
+    "tests/test_engine_loop.py",
+    "tests/test_fastpath.py",
+    "tests/test_invariants.py",
+]
+
+#: Operators whose mutants raise TypeError on any Fraction: not worth a test run each.
+TRIVIAL = ("BitOr", "BitAnd", "BitXor", "LShift", "RShift")
+
+
+def config(module, tests, timeout):
+    cmd = " ".join([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests])
+    return (f'[cosmic-ray]\nmodule-path = "{module}"\ntimeout = {timeout}\nexcluded-modules = []\n'
+            f'test-command = "{cmd}"\n\n[cosmic-ray.distributor]\nname = "local"\n')
+
+
+def copy_repo(dest):
+    files = subprocess.run(["git", "ls-files"], cwd=REPO, capture_output=True, text=True, check=True).stdout.split()
+    for f in files:
+        src = REPO / f
+        if src.is_file():
+            target = dest / f
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, target)
+
+
+def skip_trivial(session):
+    """Mark the mutants of TRIVIAL operators as skipped (left out), so exec does not run them."""
+    from cosmic_ray.work_db import use_db
+    from cosmic_ray.work_item import WorkerOutcome, WorkResult
+    with use_db(str(session)) as db:
+        jobs = [item.job_id for item in db.work_items
+                if any(m.operator_name.endswith(f"_{t}") for m in item.mutations for t in TRIVIAL)]
+        db.set_multiple_results(jobs, WorkResult(output="left out: TypeError on any rational",
+                                                 worker_outcome=WorkerOutcome.SKIPPED))
+    return len(jobs)
+
+
+def report(session, module, work):
+    out = subprocess.run(["cosmic-ray", "dump", str(session)], capture_output=True, text=True, check=True).stdout
+    killed = survived = skipped = incompetent = 0
+    survivors = []
+    source = (work / module).read_text().splitlines() if (work / module).exists() else []
+    for line in out.splitlines():
+        job, result = json.loads(line)
+        if not result:
+            continue
+        if result.get("worker_outcome") == "skipped":
+            skipped += 1
+            continue
+        outcome = result.get("test_outcome")
+        if outcome == "killed":
+            killed += 1
+        elif outcome == "survived":
+            survived += 1
+            for m in job["mutations"]:
+                lineno = m["start_pos"][0]
+                text = source[lineno - 1].strip() if lineno <= len(source) else ""
+                survivors.append(f"{m['module_path']}:{lineno}: {m['operator_name']} "
+                                 f"(occurrence {m['occurrence']}): {text}")
+        else:
+            incompetent += 1
+    run = killed + survived
+    lines = [f"mutation score of {module} with {len(FAST_TESTS)} test files: "
+             f"{killed}/{run} killed ({100 * killed / run if run else 0:.1f}%), {survived} survived, "
+             f"{skipped} left out (bitwise and shift operators), {incompetent} incompetent or timed out",
+             "", "surviving mutants:"] + survivors
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--module", action="append", help="module to mutate (default thickflow_events/laws.py)")
+    ap.add_argument("--all-operators", action="store_true", help="also run the bitwise and shift mutants")
+    ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--keep", help="folder to keep the copy and the sessions in")
+    args = ap.parse_args(argv)
+    if shutil.which("cosmic-ray") is None:
+        sys.exit("cosmic-ray is not installed: pip install cosmic-ray")
+    modules = args.module or ["thickflow_events/laws.py"]
+    work = pathlib.Path(args.keep) if args.keep else pathlib.Path(tempfile.mkdtemp(prefix="tfe-mutation-"))
+    env = dict(os.environ, HYPOTHESIS_PROFILE="ci", PYTHONPATH=str(work))
+    if not args.report_only:
+        if (work / "thickflow_events").exists():
+            shutil.rmtree(work / "thickflow_events")
+        copy_repo(work)
+    for module in modules:
+        name = pathlib.Path(module).stem
+        session = work / f"session-{name}.sqlite"
+        cfg = work / f"cosmic-ray-{name}.toml"
+        if not args.report_only:
+            cfg.write_text(config(module, FAST_TESTS, args.timeout))
+            session.unlink(missing_ok=True)
+            subprocess.run(["cosmic-ray", "init", str(cfg), str(session)], cwd=work, env=env, check=True)
+            if not args.all_operators:
+                print(f"{module}: left out {skip_trivial(session)} bitwise and shift mutants")
+            subprocess.run(["cosmic-ray", "baseline", str(cfg)], cwd=work, env=env, check=True)
+            subprocess.run(["cosmic-ray", "exec", str(cfg), str(session)], cwd=work, env=env, check=True)
+        text = report(session, module, work)
+        (HERE / f"mutation-{name}.txt").write_text(text)
+        print(text)
+
+
+if __name__ == "__main__":
+    main()
