@@ -6,8 +6,8 @@
     python benchmarks/mutation.py --report-only            # the last session's report again
 
 Each module is mutated by cosmic-ray in a copy of the repository (the work tree is never touched),
-and every mutant is run against ``FAST_TESTS`` with the derandomized Hypothesis profile ``ci``,
-so a mutant is killed or not the same way on every run. Mutants that swap an arithmetic operator
+and every mutant is run against ``FAST_TESTS`` with the Hypothesis profile ``mutation`` (derandomized, 8
+examples), so a mutant is killed or not the same way on every run. Mutants that swap an arithmetic operator
 for a bitwise or shift operator fail on any rational at once (TypeError), so they are left out by
 default (``--all-operators`` runs them too). The report gives the score and every surviving
 mutant (file, line, operator, and the mutated line), and is written to
@@ -37,6 +37,7 @@ FAST_TESTS = [
     "tests/test_engine_loop.py",
     "tests/test_fastpath.py",
     "tests/test_invariants.py",
+    "tests/test_check_invariants.py",
 ]
 
 #: Operators whose mutants raise TypeError on any Fraction: not worth a test run each.
@@ -107,7 +108,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--module", action="append", help="module to mutate (default thickflow_events/laws.py)")
     ap.add_argument("--all-operators", action="store_true", help="also run the bitwise and shift mutants")
-    ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--keep", help="folder to keep the copy and the sessions in")
     args = ap.parse_args(argv)
@@ -115,7 +116,7 @@ def main(argv=None):
         sys.exit("cosmic-ray is not installed: pip install cosmic-ray")
     modules = args.module or ["thickflow_events/laws.py"]
     work = pathlib.Path(args.keep) if args.keep else pathlib.Path(tempfile.mkdtemp(prefix="tfe-mutation-"))
-    env = dict(os.environ, HYPOTHESIS_PROFILE="ci", PYTHONPATH=str(work))
+    env = dict(os.environ, HYPOTHESIS_PROFILE="mutation", PYTHONPATH=str(work))
     if not args.report_only:
         if (work / "thickflow_events").exists():
             shutil.rmtree(work / "thickflow_events")

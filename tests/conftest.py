@@ -20,6 +20,9 @@ settings.register_profile(
     "ci", parent=settings.get_profile("default"), derandomize=True, database=None, print_blob=True)
 settings.register_profile(
     "ci-random", parent=settings.get_profile("default"), print_blob=True)
+# the mutation run (benchmarks/mutation.py): derandomized, and few examples, as it runs once a mutant
+settings.register_profile(
+    "mutation", parent=settings.get_profile("ci"), max_examples=8)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "default"))
 
 
