@@ -7,6 +7,8 @@ import pytest
 
 import thickflow_events as tfe
 
+from helpers import PAPER
+
 HAVE_GMPY2 = importlib.util.find_spec("gmpy2") is not None
 SCENARIOS = [dict(r0=1), dict(r0=1, pile=[(-4, 0), (0, 2)]),
              dict(inflow=[(0, 1), (15, 1), (15, F(1, 5))]),
@@ -21,7 +23,7 @@ def test_gmpy2_backend_gives_identical_rationals_or_a_clear_error():
         return
     import gmpy2
     for kw in SCENARIOS:
-        a = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), **kw)
+        a = tfe.Simulation(PAPER, **kw)
         b = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2), backend="gmpy2"), **kw)
         ea, eb = a.run_events(60), b.run_events(60)
         assert ea == eb and all(isinstance(e.time, gmpy2.mpq) for e in eb)

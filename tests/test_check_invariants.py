@@ -15,7 +15,7 @@ from thickflow_events.checks import INVARIANTS
 from thickflow_events.events import Regime
 from thickflow_events.piecewise import PiecewiseLinear
 
-from helpers import PAPER
+from helpers import PAPER, PAPER_FLOAT
 
 
 def paper_run(events, **kw):
@@ -57,7 +57,7 @@ def test_mass_balance():
 def test_mass_balance_in_float_mode_is_within_the_policy():
     """In floats the balance holds within the number policy and no closer: a rounding-sized error
     passes, a larger one fires."""
-    sim = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2), exact=False), r0=1)
+    sim = tfe.Simulation(PAPER_FLOAT, r0=1)
     sim.run_events(30)
     tfe.check_invariants(sim)
     true_mass = sim.inflow_mass

@@ -7,6 +7,7 @@ from hypothesis import given
 import thickflow_events as tfe
 
 from conftest import paper_parameters
+from helpers import PAPER
 
 
 def state(sim):
@@ -34,7 +35,7 @@ def test_fast_and_general_paths_agree_exactly(params):
 
 def test_fast_path_starts_when_one_break_is_left():
     """After a drop of the inflow the general path runs until one break is in flight, then the fast one."""
-    model = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+    model = PAPER
     inflow = [(0, 2), (3, 2), (3, 1)]
     fast, slow = tfe.Simulation(model, inflow=inflow), tfe.Simulation(model, inflow=inflow, fast=False)
     entered = None
@@ -49,7 +50,7 @@ def test_fast_path_starts_when_one_break_is_left():
 
 def test_fast_path_stays_off_with_several_breaks_in_flight():
     """Over a pile several breaks stay in flight: the general path runs, with the same events."""
-    model = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+    model = PAPER
     pile = [(-6, 0), (-4, F(1, 2)), (-1, 1), (0, F(3, 2))]
     fast, slow = tfe.Simulation(model, r0=1, pile=pile), tfe.Simulation(model, r0=1, pile=pile, fast=False)
     assert fast.run_events(60) == slow.run_events(60)
@@ -58,7 +59,7 @@ def test_fast_path_stays_off_with_several_breaks_in_flight():
 
 def test_fast_path_hands_back_to_the_general_path():
     """A run that stops pouring leaves the fast path and continues exactly like the general path."""
-    model = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+    model = PAPER
     inflow = [(0, 1), (300, 1), (300, 0)]
     fast, slow = tfe.Simulation(model, inflow=inflow), tfe.Simulation(model, inflow=inflow, fast=False)
     a = list(fast.events())

@@ -7,7 +7,7 @@ from hypothesis import given
 import thickflow_events as tfe
 
 from conftest import paper_parameters
-from helpers import close
+from helpers import PAPER_FLOAT, close
 
 
 @given(paper_parameters())
@@ -48,6 +48,6 @@ def test_float_mode_values_are_floats():
 
 def test_exact_false_forces_float_mode_from_rationals():
     """ThickFlow(..., exact=False) runs in floats even when given Fractions."""
-    sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2), exact=False), r0=1)
+    sim = tfe.Simulation(PAPER_FLOAT, r0=1)
     assert isinstance(sim.run_events(1)[0].time, float)
     assert abs(sim.time - 26 / 3) < 1e-12
