@@ -3,11 +3,11 @@
 Hypothesis runs ``_hypothesis_setup_hook`` when it is imported; the strategies themselves are
 imported only when a test first asks for a ``ThickFlow``, so this costs nothing until then.
 
->>> from hypothesis import strategies as st
+>>> from hypothesis import find, strategies as st
 >>> from thickflow_events import ThickFlow
 >>> _hypothesis_setup_hook()
->>> isinstance(st.from_type(ThickFlow).example(), ThickFlow)
-True
+>>> find(st.from_type(ThickFlow), lambda m: True)           # the simplest model
+ThickFlow(v=Fraction(1, 1), v_u=Fraction(1, 1), theta_f=Fraction(1, 1))
 """
 
 from __future__ import annotations

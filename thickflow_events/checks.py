@@ -79,7 +79,9 @@ def _where_min(f):
 def check_invariants(sim) -> None:
     """Check every invariant of ``sim`` now; raise ``InvariantError`` naming the first that fails.
 
-    Callable after any event, or at any time between events; it changes nothing in the run. The
+    Callable after any event, or at any time between events; it changes nothing in the run's
+    events (on the fast path of the paper's configuration, reading the queue hands the run back to
+    the general path, which gives exactly the same events). The
     checks that compare with the previous check of the same run (``"event times"`` and
     ``"static ground"``) remember what they saw. ``"static ground"`` is decided exactly when the
     run keeps its history (``history=True``: every boundary's path is known) or when at most one

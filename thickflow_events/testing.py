@@ -22,17 +22,20 @@ fewer pieces.
 Importing Hypothesis registers ``models()`` for ``st.from_type(ThickFlow)`` (through the package's
 ``hypothesis`` entry point), so a test needs no import of this module for that.
 
->>> from hypothesis import given, settings
+>>> from hypothesis import given, reject, settings
 >>> import thickflow_events as tfe
 >>> @settings(max_examples=5, database=None)
 ... @given(scenarios())
-... def test_mass_balance(scenario):
+... def test_invariants(scenario):
 ...     sim = scenario.simulation()
-...     for _ in sim.events():
-...         tfe.check_invariants(sim)
-...         if sim.event_count >= 10:
-...             break
->>> test_mass_balance()
+...     try:
+...         for _ in sim.events():
+...             tfe.check_invariants(sim)
+...             if sim.event_count >= 10:
+...                 break
+...     except tfe.UnsupportedRegimeError:
+...         reject()
+>>> test_invariants()
 >>> Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),), horizon=30)
 Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),), horizon=30)
 >>> Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),), horizon=30).kwargs
