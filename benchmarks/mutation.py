@@ -3,7 +3,8 @@
     pip install cosmic-ray
     python benchmarks/mutation.py                          # laws.py, the fast subset
     python benchmarks/mutation.py --module thickflow_events/boundaries.py --module thickflow_events/zone.py
-    python benchmarks/mutation.py --report-only            # the last session's report again
+    python benchmarks/mutation.py --sample 5               # every 5th mutant: a quick, deterministic score
+    python benchmarks/mutation.py --report-only --keep DIR # the report of a kept session again
 
 Each module is mutated by cosmic-ray in a copy of the repository (the work tree is never touched),
 and every mutant is run against ``FAST_TESTS`` with the Hypothesis profile ``mutation`` (derandomized, 8
@@ -72,9 +73,24 @@ def skip_trivial(session):
     return len(jobs)
 
 
+def keep_sample(session, every):
+    """Keep every ``every``-th mutant still to run (in the order of the module's source) and mark
+    the others skipped: a deterministic sample, for a quick score."""
+    from cosmic_ray.work_db import use_db
+    from cosmic_ray.work_item import WorkerOutcome, WorkResult
+    with use_db(str(session)) as db:
+        pending = sorted(db.pending_work_items,
+                         key=lambda item: (item.mutations[0].start_pos, item.mutations[0].operator_name))
+        out = [item.job_id for i, item in enumerate(pending) if i % every]
+        db.set_multiple_results(out, WorkResult(output=f"not in the sample (1 in {every})",
+                                                worker_outcome=WorkerOutcome.SKIPPED))
+    return len(pending) - len(out)
+
+
 def report(session, module, work):
     out = subprocess.run(["cosmic-ray", "dump", str(session)], capture_output=True, text=True, check=True).stdout
-    killed = survived = skipped = incompetent = 0
+    killed = survived = skipped = sampled_out = incompetent = 0
+    sample = None
     survivors = []
     source = (work / module).read_text().splitlines() if (work / module).exists() else []
     for line in out.splitlines():
@@ -82,7 +98,11 @@ def report(session, module, work):
         if not result:
             continue
         if result.get("worker_outcome") == "skipped":
-            skipped += 1
+            if (result.get("output") or "").startswith("not in the sample"):
+                sampled_out += 1
+                sample = result["output"]
+            else:
+                skipped += 1
             continue
         outcome = result.get("test_outcome")
         if outcome == "killed":
@@ -99,7 +119,8 @@ def report(session, module, work):
     run = killed + survived
     lines = [f"mutation score of {module} with {len(FAST_TESTS)} test files: "
              f"{killed}/{run} killed ({100 * killed / run if run else 0:.1f}%), {survived} survived, "
-             f"{skipped} left out (bitwise and shift operators), {incompetent} incompetent or timed out",
+             f"{skipped} left out (bitwise and shift operators), {incompetent} incompetent or timed out"
+             + (f", {sampled_out} {sample}" if sampled_out else ""),
              "", "surviving mutants:"] + survivors
     return "\n".join(lines) + "\n"
 
@@ -110,6 +131,9 @@ def main(argv=None):
     ap.add_argument("--all-operators", action="store_true", help="also run the bitwise and shift mutants")
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--sample", type=int, default=1, metavar="K",
+                    help="run only every K-th mutant (a deterministic sample; default: all)")
+    ap.add_argument("--resume", action="store_true", help="go on with the session kept in --keep")
     ap.add_argument("--keep", help="folder to keep the copy and the sessions in")
     args = ap.parse_args(argv)
     if shutil.which("cosmic-ray") is None:
@@ -117,7 +141,7 @@ def main(argv=None):
     modules = args.module or ["thickflow_events/laws.py"]
     work = pathlib.Path(args.keep) if args.keep else pathlib.Path(tempfile.mkdtemp(prefix="tfe-mutation-"))
     env = dict(os.environ, HYPOTHESIS_PROFILE="mutation", PYTHONPATH=str(work))
-    if not args.report_only:
+    if not args.report_only and not args.resume:
         if (work / "thickflow_events").exists():
             shutil.rmtree(work / "thickflow_events")
         copy_repo(work)
@@ -126,12 +150,15 @@ def main(argv=None):
         session = work / f"session-{name}.sqlite"
         cfg = work / f"cosmic-ray-{name}.toml"
         if not args.report_only:
-            cfg.write_text(config(module, FAST_TESTS, args.timeout))
-            session.unlink(missing_ok=True)
-            subprocess.run(["cosmic-ray", "init", str(cfg), str(session)], cwd=work, env=env, check=True)
-            if not args.all_operators:
-                print(f"{module}: left out {skip_trivial(session)} bitwise and shift mutants")
-            subprocess.run(["cosmic-ray", "baseline", str(cfg)], cwd=work, env=env, check=True)
+            if not args.resume:
+                cfg.write_text(config(module, FAST_TESTS, args.timeout))
+                session.unlink(missing_ok=True)
+                subprocess.run(["cosmic-ray", "init", str(cfg), str(session)], cwd=work, env=env, check=True)
+                if not args.all_operators:
+                    print(f"{module}: left out {skip_trivial(session)} bitwise and shift mutants")
+                subprocess.run(["cosmic-ray", "baseline", str(cfg)], cwd=work, env=env, check=True)
+            if args.sample > 1:
+                print(f"{module}: {keep_sample(session, args.sample)} mutants in the sample")
             subprocess.run(["cosmic-ray", "exec", str(cfg), str(session)], cwd=work, env=env, check=True)
         text = report(session, module, work)
         (HERE / f"mutation-{name}.txt").write_text(text)
