@@ -5,6 +5,7 @@
     python benchmarks/mutation.py --module thickflow_events/boundaries.py --module thickflow_events/zone.py
     python benchmarks/mutation.py --sample 5               # every 5th mutant: a quick, deterministic score
     python benchmarks/mutation.py --report-only --keep DIR # the report of a kept session again
+    python benchmarks/mutation.py --recheck --keep DIR     # its survivors against the tests as they are now
 
 Each module is mutated by cosmic-ray in a copy of the repository (the work tree is never touched),
 and every mutant is run against ``FAST_TESTS`` with the Hypothesis profile ``mutation`` (derandomized, 8
@@ -39,6 +40,7 @@ FAST_TESTS = [
     "tests/test_fastpath.py",
     "tests/test_invariants.py",
     "tests/test_check_invariants.py",
+    "tests/test_laws_pde.py",
 ]
 
 #: Operators whose mutants raise TypeError on any Fraction: not worth a test run each.
@@ -85,6 +87,36 @@ def keep_sample(session, every):
         db.set_multiple_results(out, WorkResult(output=f"not in the sample (1 in {every})",
                                                 worker_outcome=WorkerOutcome.SKIPPED))
     return len(pending) - len(out)
+
+
+def recheck(session, module, work, env):
+    """Run every surviving mutant again against the tests as they are now in the repository (the
+    copy's tests are refreshed first); a mutant the new tests kill is recorded as killed."""
+    from cosmic_ray.work_db import use_db
+    from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
+    for f in subprocess.run(["git", "ls-files", "tests"], cwd=REPO, capture_output=True, text=True,
+                            check=True).stdout.split():
+        shutil.copy2(REPO / f, work / f)
+    original = (work / module).read_text()
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *FAST_TESTS]
+    with use_db(str(session)) as db:
+        survivors = [(item, result) for item, result in db.completed_work_items
+                     if result.test_outcome == TestOutcome.SURVIVED]
+        killed = 0
+        for item, result in survivors:
+            m = item.mutations[0]
+            try:
+                subprocess.run(["cosmic-ray", "apply", module, m.operator_name, str(m.occurrence)],
+                               cwd=work, env=env, check=True, capture_output=True)
+                proc = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
+            finally:
+                (work / module).write_text(original)
+            if proc.returncode != 0:
+                killed += 1
+                db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NORMAL,
+                                                      test_outcome=TestOutcome.KILLED,
+                                                      output=proc.stdout[-2000:], diff=result.diff))
+    return len(survivors), killed
 
 
 def report(session, module, work):
@@ -134,6 +166,8 @@ def main(argv=None):
     ap.add_argument("--sample", type=int, default=1, metavar="K",
                     help="run only every K-th mutant (a deterministic sample; default: all)")
     ap.add_argument("--resume", action="store_true", help="go on with the session kept in --keep")
+    ap.add_argument("--recheck", action="store_true",
+                    help="run the survivors of the session kept in --keep against the tests as they are now")
     ap.add_argument("--keep", help="folder to keep the copy and the sessions in")
     args = ap.parse_args(argv)
     if shutil.which("cosmic-ray") is None:
@@ -141,7 +175,7 @@ def main(argv=None):
     modules = args.module or ["thickflow_events/laws.py"]
     work = pathlib.Path(args.keep) if args.keep else pathlib.Path(tempfile.mkdtemp(prefix="tfe-mutation-"))
     env = dict(os.environ, HYPOTHESIS_PROFILE="mutation", PYTHONPATH=str(work))
-    if not args.report_only and not args.resume:
+    if not (args.report_only or args.resume or args.recheck):
         if (work / "thickflow_events").exists():
             shutil.rmtree(work / "thickflow_events")
         copy_repo(work)
@@ -149,7 +183,10 @@ def main(argv=None):
         name = pathlib.Path(module).stem
         session = work / f"session-{name}.sqlite"
         cfg = work / f"cosmic-ray-{name}.toml"
-        if not args.report_only:
+        if args.recheck:
+            n, killed = recheck(session, module, work, env)
+            print(f"{module}: {killed} of {n} survivors killed by the tests as they are now")
+        elif not args.report_only:
             if not args.resume:
                 cfg.write_text(config(module, FAST_TESTS, args.timeout))
                 session.unlink(missing_ok=True)
