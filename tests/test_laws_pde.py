@@ -240,3 +240,46 @@ def test_the_flux_over_an_open_edge_is_what_leaves(p, L):
     assert sim.outflow_rate() == laws.edge_flux(m, sim.r(-L)) == laws.edge_flux(m, r0)
     assert sim.outflow() - out0 == laws.edge_flux(m, r0)
     assert sim.mass() + sim.outflow() == sim.inflow_mass() == laws.inflow_mass(m, r0 * sim.time)
+
+
+@given(paper_parameters(), fractions01, positive_rationals(F(-1), F(1)))
+def test_the_wall_keeps_r_equal_to_the_inflow(p, hfrac, dr0):
+    """With the downhill slope the wall emits (in its deficit form), d/dt r(0, t) = r0'(t)."""
+    m = model_of(p)
+    h_x = hfrac * m.theta_f
+    R_x = laws.slope_from_excess(m, laws.wall_emitted_excess(m, laws.slope_deficit(m, h_x), dr0))
+    R_t = m.v * R_x - m.c
+    assert R_t - m.k * h_t(m, h_x) == dr0
+
+
+# --- float mode: a speed or a slope within rounding of the end of its law's range is that end -------
+
+FLOAT = tfe.ThickFlow(0.3, 1.0, 0.5)
+ULPS = 1e-14
+
+
+def test_float_speeds_at_the_ends_of_their_laws():
+    m = FLOAT
+    # an advancing regime-B front over a slope a rounding above theta_f moves at -v exactly
+    assert laws.front_regime_B_speed_from_excess(m, 0.01, m.theta_f * (1 + ULPS)) == -m.v
+    with pytest.raises(tfe.UnsupportedRegimeError):
+        laws.front_regime_B_speed_from_excess(m, 0.01, m.theta_f + 0.01 / (2 * m.k))   # s = -2 v
+    # a retreating front a rounding slower than v_u climbs at v_u exactly
+    r_x = 0.2
+    least = r_x * (m.v + m.v_u) / m.v_u
+    assert laws.front_retreat_speed(m, least * (1 - ULPS), r_x) == m.v_u
+    with pytest.raises(tfe.UnsupportedRegimeError):
+        laws.front_retreat_speed(m, least * 0.9, r_x)
+    # a regime-B tail over a slope a rounding above theta_f moves at -v exactly
+    assert laws.tail_regime_B_speed(m, -ULPS * m.theta_f, -0.2) == -m.v
+    with pytest.raises(tfe.UnsupportedRegimeError):
+        laws.tail_regime_B_speed(m, -0.1, -0.2)
+
+
+def test_float_static_slopes_near_repose_are_repose():
+    m = FLOAT
+    theta = m.theta_f
+    assert laws.static_slope(m, theta * (1 - ULPS)) == theta
+    assert laws.static_slope(m, theta * (1 + ULPS)) == theta
+    assert laws.static_slope(m, theta * (1 - 1e-6)) == theta * (1 - 1e-6)
+    assert laws.static_slope(m, theta * 1.01) == theta * 1.01        # too steep to be rounding: as given
