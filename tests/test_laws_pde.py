@@ -62,7 +62,7 @@ def test_a_retreating_front_keeps_r_zero_on_itself(p, rx, extra):
     assert s >= m.v_u and (s == m.v_u) == (extra == 0)
     with pytest.raises(tfe.UnsupportedRegimeError, match="MODEL.md 3.2"):
         laws.front_retreat_speed(m, least / 2, rx)
-    with pytest.raises(tfe.UnsupportedRegimeError, match="MODEL.md 3.2"):
+    with pytest.raises(tfe.UnsupportedRegimeError, match=r"r_x = .* <= 0 just uphill of the front"):
         laws.front_retreat_speed(m, deficit, -rx)
 
 
@@ -184,6 +184,8 @@ def test_the_steady_state_of_an_open_edge_needs_every_slope_at_rest(p):
     assert not laws.open_edge_is_steady(m, d0 + F(1, 100), e0, 0)
     assert not laws.open_edge_is_steady(m, d0, e0 + F(1, 100), 0)
     assert not laws.open_edge_is_steady(m, d0, e0, F(1, 100))
+    for ramp in (F(1, 100), F(-1, 100)):                      # a changing inflow is never steady
+        assert not laws.open_edge_is_steady(m, d0, laws.wall_emitted_excess(m, d0, ramp), ramp)
 
 
 @given(paper_parameters(), fractions01)
@@ -272,7 +274,7 @@ def test_float_speeds_at_the_ends_of_their_laws():
         laws.front_retreat_speed(m, least * 0.9, r_x)
     # a regime-B tail over a slope a rounding above theta_f moves at -v exactly
     assert laws.tail_regime_B_speed(m, -ULPS * m.theta_f, -0.2) == -m.v
-    with pytest.raises(tfe.UnsupportedRegimeError):
+    with pytest.raises(tfe.UnsupportedRegimeError, match="above -v = -0.3"):
         laws.tail_regime_B_speed(m, -0.1, -0.2)
 
 
