@@ -182,6 +182,8 @@ def test_the_steady_state_of_an_open_edge_needs_every_slope_at_rest(p):
     e0 = laws.wall_emitted_excess(m, d0, 0)
     assert laws.open_edge_is_steady(m, d0, e0, 0)
     assert not laws.open_edge_is_steady(m, d0 + F(1, 100), e0, 0)
+    below = d0 + F(1, 100)                                     # h_x below theta_f, with the wall's answer to it
+    assert not laws.open_edge_is_steady(m, below, laws.wall_emitted_excess(m, below, 0), 0)
     assert not laws.open_edge_is_steady(m, d0, e0 + F(1, 100), 0)
     assert not laws.open_edge_is_steady(m, d0, e0, F(1, 100))
     for ramp in (F(1, 100), F(-1, 100)):                      # a changing inflow is never steady
