@@ -14,19 +14,20 @@ by the tests, in ``thickflow_events.analytic``.
 from typing import TYPE_CHECKING, Any
 
 from .events import Event, EventKind
-from .errors import UnsupportedRegimeError
+from .errors import InvariantError, UnsupportedRegimeError
 from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
 from .observe import record
 from .sweep import sweep
 
 if TYPE_CHECKING:
+    from .checks import check_invariants
     from .engine import Simulation
     from .piecewise import PiecewiseLinear
 
-# The engine and PiecewiseLinear import numpy; they load on first use, so that the command line
-# (``thickflow --help``) starts without it.
-_LAZY = {"Simulation": ".engine", "PiecewiseLinear": ".piecewise"}
+# The engine, its checks and PiecewiseLinear import numpy; they load on first use, so that the
+# command line (``thickflow --help``) starts without it.
+_LAZY = {"Simulation": ".engine", "PiecewiseLinear": ".piecewise", "check_invariants": ".checks"}
 
 
 def __getattr__(name: str) -> Any:
@@ -48,6 +49,8 @@ __all__ = [
     "EventKind",
     "PiecewiseLinear",
     "UnsupportedRegimeError",
+    "InvariantError",
+    "check_invariants",
     "sweep",
     "record",
     "OpenEdge",
