@@ -536,6 +536,15 @@ def _where(exc):
     return f"{fr.filename.rsplit('/', 1)[-1]}:{fr.lineno}"
 
 
+def _brief(value):
+    """An exact number as text, or its float value when it is too long to read (or to print)."""
+    try:
+        text = str(value)
+    except ValueError:                                     # more digits than Python prints
+        return f"{float(value):.17g} (about)"
+    return text if len(text) <= 60 else f"{float(value):.17g} (about)"
+
+
 def _short(text, n=220):
     text = " ".join(str(text).split())
     return text if len(text) <= n else text[: n - 3] + "..."
@@ -577,8 +586,9 @@ def run_mode(tfe, scen, *, until=None, event_cap=EVENT_CAP, same_time_cap=SAME_T
                     lhs = sim.mass() + sim.outflow() - mass0
                     rhs = sim.inflow_mass()
                     if lhs != rhs:
-                        out["mass_error"] = (f"{when}, t = {sim.time}: mass + outflow - mass(0) = {lhs} "
-                                             f"but inflow_mass = {rhs} (off by {lhs - rhs})")
+                        out["mass_error"] = (f"{when}, t = {_brief(sim.time)}: mass + outflow - mass(0) = "
+                                             f"{_brief(lhs)} but inflow_mass = {_brief(rhs)} "
+                                             f"(off by {_brief(lhs - rhs)})")
 
             run_t, run_n = None, 0
             scale = abs(float(target)) if not exact else 0.0
@@ -602,8 +612,8 @@ def run_mode(tfe, scen, *, until=None, event_cap=EVENT_CAP, same_time_cap=SAME_T
                     run_n += 1
                     if run_n > same_time_cap:
                         out.update(status="hang", message=(
-                            f"more than {same_time_cap} events at t = {t} (last: {ev.kind.value} "
-                            f"at x = {ev.x}) after {out['events']} events"))
+                            f"more than {same_time_cap} events at t = {_brief(t)} (last: {ev.kind.value} "
+                            f"at x = {_brief(ev.x)}) after {out['events']} events"))
                         break
                 else:
                     run_t, run_n = t, 1
@@ -617,7 +627,7 @@ def run_mode(tfe, scen, *, until=None, event_cap=EVENT_CAP, same_time_cap=SAME_T
     except _OutOfTime:
         out.update(status="hang", message=(
             f"wall-clock budget of {budget:g} s ran out during {phase} after {out['events']} "
-            f"events, at t = {getattr(sim, 'time', None)}"))
+            f"events, at t = {_brief(getattr(sim, 'time', None))}"))
     except tfe.UnsupportedRegimeError as exc:
         out.update(status="unsupported", message=_short(f"{phase}: {exc}"))
     except Exception as exc:                               # any other exception is a bug
@@ -686,7 +696,7 @@ def run_pair(tfe, seed, *, event_cap=EVENT_CAP, budget=20.0, scen=None):
         o = dict(o)
         o.pop("profiles", None)
         if o.get("time") is not None:
-            o["time"] = str(o["time"])
+            o["time"] = _brief(o["time"])
         res[key] = o
     return res
 
