@@ -7,6 +7,8 @@ law, so that a user can see exactly where the model stops.
 
 from __future__ import annotations
 
+from .numbers import text
+
 __all__ = ["UnsupportedRegimeError", "InvariantError"]
 
 
@@ -52,9 +54,9 @@ class UnsupportedRegimeError(RuntimeError):
     def _message(self) -> str:
         where = []
         if self.time is not None:
-            where.append(f"t = {self.time}")
+            where.append(f"t = {text(self.time)}")
         if self.x is not None:
-            where.append(f"x = {self.x}")
+            where.append(f"x = {text(self.x)}")
         at = f" at {', '.join(where)}" if where else ""
         return f"{self.law} does not cover this state{at}: {self.detail}"
 

@@ -21,6 +21,7 @@ from .checks import check_state
 from .boundaries import ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
 from .errors import UnsupportedRegimeError
 from .events import EventKind, Regime
+from .numbers import unlimited_digits
 from .surd import QuadraticSurd
 from .family import Family
 from .model import ThickFlow
@@ -41,7 +42,8 @@ def _num(x):
     if isinstance(x, QuadraticSurd):
         return f"{_num(x.a)}{'-' if x.b < 0 else '+'}{_num(abs(x.b))}*sqrt({_num(x.d)})"
     x = Fraction(x)
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+    with unlimited_digits():                 # an exact run's numbers can outgrow Python's default
+        return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
 
 
 def _family(fam: Family) -> dict:
@@ -143,9 +145,10 @@ class _Reader:
             if not isinstance(value, str):
                 raise ValueError(f"checkpoint field {field} must be a rational written 'p/q' (got {value!r})")
             try:
-                if "sqrt" in value:
-                    return QuadraticSurd.parse(value, self.rational)
-                return self.rational(value)
+                with unlimited_digits():
+                    if "sqrt" in value:
+                        return QuadraticSurd.parse(value, self.rational)
+                    return self.rational(value)
             except (ValueError, ZeroDivisionError):
                 raise ValueError(f"checkpoint field {field} is not a rational 'p/q' nor an exact "
                                  f"'a+b*sqrt(d)' (got {value!r})") from None

@@ -13,12 +13,14 @@ Zeros and ones are derived from the mode, never written as ``0.0``.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import numbers as _abc
+import sys
 from decimal import Decimal
 from fractions import Fraction
 
-__all__ = ["EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root"]
+__all__ = ["EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root", "unlimited_digits", "text"]
 
 EXACT = "exact"
 FLOAT = "float"
@@ -315,3 +317,35 @@ def square_root(value):
     if a * a != num or b * b != den:
         return None
     return type(value)(a, b)
+
+
+@contextlib.contextmanager
+def unlimited_digits():
+    """Within this block ints of any length convert to and from text.
+
+    An exact run's numbers can outgrow the 4300 digits Python converts by default; checkpoints and
+    messages must still write and read them in full.
+    """
+    get = getattr(sys, "get_int_max_str_digits", None)
+    if get is None:                                       # before Python 3.11: no limit
+        yield
+        return
+    old = get()
+    sys.set_int_max_str_digits(0)
+    try:
+        yield
+    finally:
+        sys.set_int_max_str_digits(old)
+
+
+def text(value) -> str:
+    """``str(value)``, in full however many digits an exact number has.
+
+    >>> text(Fraction(10**5000 + 1, 3))[-6:]
+    '0001/3'
+    """
+    try:
+        return str(value)
+    except ValueError:
+        with unlimited_digits():
+            return str(value)
