@@ -176,8 +176,8 @@ def test_drawn_float_scenarios_keep_every_invariant(s):
         reject()
 
 
-#: Float mode goes on past where the exact run refuses (a regime-B tail left by a ramp down to 0,
-#: r_x = 0 below it), freezes the zone at once and loses the grains that were rolling.
+#: A ramp down to 0 leaves a regime-B tail with r = 0 and r_x = 0 below it: nothing rolls on that
+#: segment. Float mode once froze the whole zone there and lost the grains rolling further down.
 FLOAT_LOSES_MASS = tt.Scenario(
     v=F(3, 5), v_u=1, theta_f=1, inflow=((0, 1), (F(200, 27), 1), (F(344, 27), 0)),
     pile=((F(-164, 21), F(12, 5)), (F(-152, 35), F(12, 5)), (0, F(12, 5))), horizon=F(7328, 189), exact=False)
@@ -201,15 +201,18 @@ def test_float_detachment_at_a_static_break_leaves_no_sliver():
         tt.check_invariants(sim)
 
 
-@pytest.mark.xfail(strict=True, raises=tfe.InvariantError,
-                   reason="float mode runs on where the exact laws refuse, and loses mass")
-def test_float_refuses_where_exact_refuses():
-    with pytest.raises(tfe.UnsupportedRegimeError):
-        _replace(FLOAT_LOSES_MASS, exact=True).simulation().run_until(FLOAT_LOSES_MASS.horizon)
+def test_float_follows_exact_where_a_tail_finds_nothing_rolling_below_it():
+    """Where r = 0 and r_x = 0 below a tail, exact and float both make that stretch static at once, and keep every invariant."""
+    exact = _replace(FLOAT_LOSES_MASS, exact=True).simulation()
+    events = exact.run_until(FLOAT_LOSES_MASS.horizon)
+    tt.check_invariants(exact)
     sim = FLOAT_LOSES_MASS.simulation()
-    with pytest.raises(tfe.UnsupportedRegimeError):
-        for _ in sim.events():
-            tt.check_invariants(sim)
+    for _ in sim.events():
+        tt.check_invariants(sim)
+        if sim.time > FLOAT_LOSES_MASS.horizon:
+            break
+    assert sim.event_count >= len(events)
+    assert sim.mass() == pytest.approx(float(exact.mass()), rel=1e-9)
 
 
 @QUIET

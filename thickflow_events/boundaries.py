@@ -112,14 +112,19 @@ def _stretch_end(state, z, end, t):
 
 def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     """True when nothing rolls on the end segment beside an edge with r = 0 (a regime-B front or
-    tail), so that r = 0 all along it (docs/model.md §3.3): r_x, with these offsets, is 0. Grains roll
-    there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail). In
-    float mode a computed r_x that does not rise counts as 0 when r along the segment stays within
-    the rounding of r at height h (beyond that, the edge's law refuses the state)."""
+    tail), so that r = 0 all along it (MODEL.md 3.3): r_x, with these offsets, is 0. Grains roll
+    there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail).
+
+    In float mode r_x is 0 when it is so but for the rounding of its terms; and a computed r_x that
+    does not rise counts as 0 when r along the segment stays within the rounding of r at height h
+    (beyond that, the edge's law refuses the state)."""
     m = state.model
+    pol = state.policy
     r_x = laws.rolling_slope(m, D, E)
-    if state.policy.exact:
-        return r_x == 0
+    if pol.cancelled(r_x, laws.rolling_slope_magnitude(m, D, E)):
+        return True
+    if pol.exact:
+        return False
     rises = r_x > 0 if end == 0 else r_x < 0
     return not rises and abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
 
@@ -512,8 +517,11 @@ class Tail(Boundary):
         return x_b
 
     def law_speed(self, state, t):
-        """The speed the laws give this tail now, from its regime and its zone's slopes."""
+        """The speed the laws give this tail now, from its regime and its zone's slopes; on its
+        zone's lower edge (nothing rolls, the zone freezes now), that edge's speed."""
         z = self.zone
+        if self._on_lower_edge(state, self.x(t), t):
+            return z.lower.speed
         return laws.tail_speed(state.model, self.regime, z.up.offset(-1), z.down.offset(-1))
 
     def certificate(self, state, t):

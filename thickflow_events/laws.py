@@ -431,6 +431,11 @@ def empty_stretch_heights(model, h_low, h_high):
     return h_low, h_high
 
 
+def rolling_slope_magnitude(model, deficit, excess):
+    """The size of the terms of ``r_x = (R_x - k theta_f) + k (theta_f - h_x)``, which sets its rounding in floats."""
+    return abs(excess) + abs(model.k * deficit)
+
+
 def tail_regime(regime, r_minus, r_slack):
     """The regime of a tail once what arrived has been absorbed (docs/model.md §3.3).
 

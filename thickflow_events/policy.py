@@ -112,6 +112,10 @@ class ExactPolicy:
         """``value < 0``."""
         return value < 0
 
+    def cancelled(self, value, size) -> bool:
+        """``value == 0``."""
+        return value == 0
+
     def not_before(self, when, now, doubt=0):
         """A certificate's time. In exact mode it can never be before now."""
         if when < now:
@@ -184,6 +188,11 @@ class FloatPolicy:
     def positive(self, value, what: str, scale=0.0) -> bool:
         """True when value is above rounding (of a quantity of size ``scale``)."""
         return value > self.slack(what, scale)
+
+    def cancelled(self, value, size) -> bool:
+        """True when ``value``, a difference of terms of this ``size``, is 0 but for their rounding
+        (``R_ROUNDING`` of them: a few hundred ulps)."""
+        return abs(value) <= R_ROUNDING * size
 
     def negative(self, value, what: str, scale=0.0) -> bool:
         """True when value is below minus rounding (of a quantity of size ``scale``)."""
