@@ -39,7 +39,8 @@ def subcommands():
     """The names of the subcommands of ``thickflow``, in the parser's order."""
     from thickflow_events.cli import _parser
 
-    for action in _parser()._actions:
+    parser, _ = _parser()
+    for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
             return list(action.choices)
     return []

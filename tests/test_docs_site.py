@@ -75,7 +75,7 @@ def test_the_cli_reference_is_the_parsers_help():
 
     hooks = _hooks()
     text = hooks.cli_reference()
-    parser = _parser()
+    parser, _ = _parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     assert sorted(sub.choices) == sorted(hooks.subcommands()) and len(sub.choices) >= 3
     for name, child in sub.choices.items():

@@ -104,7 +104,7 @@ TIE_T, TIE_T1 = F(206, 15), F(988, 345)
 
 
 def _tie_run(t1, until):
-    sim = tfe.Simulation(M, inflow=[(0, 1), (t1, 1), (12, F(11, 10)), (12, F(1, 10))])
+    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (t1, 1), (12, F(11, 10)), (12, F(1, 10))])
     return sim, sim.run_until(until)
 
 

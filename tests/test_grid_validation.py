@@ -35,7 +35,7 @@ from thickflow_events import laws
 
 import scenarios
 from grid_solver import GridSolver
-from helpers import PAPER, assert_converges, step_through
+from helpers import FALL, PAPER, assert_converges, step_through
 
 # The paper's parameters: v / v_u = 0.3.
 RESOLUTIONS = (800, 1600, 3200)

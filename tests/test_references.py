@@ -122,7 +122,8 @@ def _refusals():
 
     m = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
     return {
-        "ramp from zero": lambda: tfe.Simulation(m, inflow=[(0, 0), (10, 1)]),
+        "second square root": lambda: tfe.Simulation(
+            m, inflow=[(0, 0), (2, F(1, 5)), (2, 0), (100, 0), (110, 1)]).run_until(120),
         "regime-B front": lambda: laws.front_regime_B_speed(m, m.k * m.theta_f, 0),
         "retreating front": lambda: laws.front_retreat_speed(m, 1, -1),
         "regime-B tail": lambda: laws.tail_regime_B_speed(m, 1, 1),

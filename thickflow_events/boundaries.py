@@ -112,7 +112,7 @@ def _stretch_end(state, z, end, t):
 
 def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     """True when nothing rolls on the end segment beside an edge with r = 0 (a regime-B front or
-    tail), so that r = 0 all along it (MODEL.md 3.3): r_x, with these offsets, is 0. Grains roll
+    tail), so that r = 0 all along it (docs/model.md §3.3): r_x, with these offsets, is 0. Grains roll
     there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail).
 
     In float mode r_x is 0 when it is so but for the rounding of its terms; and a computed r_x that

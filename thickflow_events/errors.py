@@ -90,9 +90,17 @@ class UnsupportedRegimeError(RuntimeError):
 class InvariantError(AssertionError):
     """An invariant of a run does not hold (``thickflow_events.check_invariants``).
 
-    Attributes: ``invariant`` (its name, one of ``thickflow_events.checks.INVARIANTS``), ``detail``
-    (what was found), ``time`` and ``x`` (where; ``x`` is None for a property of the whole pile).
+    Parameters
+    ----------
+    invariant : str
+        Its name, one of ``thickflow_events.checks.INVARIANTS``.
+    detail : str
+        What was found.
+    time, x : number, optional
+        Where (``x`` is None for a property of the whole pile).
 
+    Examples
+    --------
     >>> e = InvariantError("r >= 0", "min r = -1/3", time=2, x=-1)
     >>> print(e)
     r >= 0 broken at t = 2, x = -1: min r = -1/3
@@ -107,8 +115,8 @@ class InvariantError(AssertionError):
         self.x = x
         where = []
         if time is not None:
-            where.append(f"t = {time}")
+            where.append(f"t = {text(time)}")
         if x is not None:
-            where.append(f"x = {x}")
+            where.append(f"x = {text(x)}")
         at = f" at {', '.join(where)}" if where else ""
         super().__init__(f"{invariant} broken{at}: {detail}")

@@ -345,7 +345,7 @@ def ramp_birth_front_speed(model, a, g_slope):
                    f"root: an exact run holds one square root; run this scenario in float mode")
     root = square_root(disc)
     if root is None:                              # exact, irrational: a number of Q(sqrt(disc))
-        root = QuadraticSurd(0 * disc, 0 * disc + 1, disc)
+        root = QuadraticSurd.root(disc)
     s = (B - root) / (2 * A)
     if s < -model.v:
         s = -model.v                              # rounding, over a critical slope

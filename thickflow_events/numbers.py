@@ -301,10 +301,25 @@ def nonnegative(value, name: str) -> None:
 def square_root(value):
     """The square root of ``value >= 0`` in its own number type, or None when it has none there.
 
-    A float gives ``math.sqrt``; an exact rational (Fraction or gmpy2.mpq) gives its exact root
-    when its numerator and denominator are perfect squares, and None otherwise (the root is
-    irrational, and an exact run has no number for it).
+    Parameters
+    ----------
+    value : float or exact rational
+        The number, >= 0.
 
+    Returns
+    -------
+    float, exact rational or None
+        A float gives ``math.sqrt``; an exact rational (Fraction or gmpy2.mpq) gives its exact root
+        when its numerator and denominator are perfect squares, and None otherwise (the root is
+        irrational: ``thickflow_events.surd.QuadraticSurd`` is the number an exact run uses then).
+
+    Raises
+    ------
+    ValueError
+        ``value`` is negative.
+
+    Examples
+    --------
     >>> square_root(Fraction(9, 4)), square_root(Fraction(2)), square_root(2.25)
     (Fraction(3, 2), None, 1.5)
     """
@@ -324,7 +339,18 @@ def unlimited_digits():
     """Within this block ints of any length convert to and from text.
 
     An exact run's numbers can outgrow the 4300 digits Python converts by default; checkpoints and
-    messages must still write and read them in full.
+    messages must still write and read them in full. The previous limit comes back on leaving.
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        A context manager.
+
+    Examples
+    --------
+    >>> with unlimited_digits():
+    ...     len(str(10 ** 5000))
+    5001
     """
     get = getattr(sys, "get_int_max_str_digits", None)
     if get is None:                                       # before Python 3.11: no limit
@@ -341,6 +367,18 @@ def unlimited_digits():
 def text(value) -> str:
     """``str(value)``, in full however many digits an exact number has.
 
+    Parameters
+    ----------
+    value : object
+        Any value; an exact number is written in full.
+
+    Returns
+    -------
+    str
+        The text.
+
+    Examples
+    --------
     >>> text(Fraction(10**5000 + 1, 3))[-6:]
     '0001/3'
     """

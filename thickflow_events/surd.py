@@ -24,6 +24,8 @@ from .errors import UnsupportedRegimeError
 
 __all__ = ["QuadraticSurd"]
 
+_SMALL_PRIMES = [p for p in range(2, 1000) if all(p % q for q in range(2, int(p ** 0.5) + 1))]
+
 _TEXT = re.compile(r"^\s*(\S+)\s*([+-])\s*(\S+)\*sqrt\((\S+)\)\s*$")
 
 
@@ -39,6 +41,24 @@ class QuadraticSurd:
 
     def __init__(self, a, b, d):
         self.a, self.b, self.d = a, b, d
+
+    @classmethod
+    def root(cls, value):
+        """``sqrt(value)`` for a rational ``value > 0`` that is not a square, written as ``b sqrt(d)``
+        with d an integer freed of its small square factors (``sqrt(769/10000) = sqrt(769)/100``).
+
+        >>> from fractions import Fraction
+        >>> QuadraticSurd.root(Fraction(769, 10000))
+        QuadraticSurd('0', '1/100', '769')
+        """
+        one = value / value
+        n = int(value.numerator) * int(value.denominator)
+        f = 1
+        for p in _SMALL_PRIMES:
+            while n % (p * p) == 0:
+                n //= p * p
+                f *= p
+        return cls(0 * one, one * f / int(value.denominator), one * n)
 
     @classmethod
     def make(cls, a, b, d):
