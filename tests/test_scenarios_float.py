@@ -3,7 +3,7 @@
 import random
 from fractions import Fraction
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 import thickflow_events as tfe
 
@@ -38,6 +38,8 @@ def test_named_scenarios_float_equals_exact():
 
 @settings(max_examples=40, deadline=None)
 @given(st.integers(min_value=0, max_value=2**32))
+@example(3753)       # a downhill arrival leaving a front's speed unchanged but for rounding
+@example(32170)      # r0 ramps to 0 and up again just as the zone freezes against the wall
 def test_random_scenarios_float_equals_exact(seed):
     """On random piles and schedules the float run follows the exact one, or both stop the same way."""
     rng = random.Random(seed)

@@ -749,12 +749,13 @@ class ClosedWallBoundary(_FarBoundary):
 class InflowSchedule:
     """The pouring schedule r0(t): it owns the events at its breakpoints (docs/model.md §3.1, §3.3)."""
 
-    __slots__ = ("version", "doubt", "done")
+    __slots__ = ("version", "doubt", "done", "at")
 
     def __init__(self, done):
         self.version = 0
         self.doubt = 0
         self.done = done
+        self.at = None                       # the breakpoint of the current certificate
 
     def where(self, t):
         return 0 * t
@@ -768,9 +769,11 @@ class InflowSchedule:
         f = state.inflow
         times = f.breakpoints
         quiet = state.wall_zone is None
+        self.at = None
         for i in range(bisect_right(times, self.done), len(times)):
             b = times[i]
             if not (quiet and f.right(b) == 0 and not f.slope(b) > 0):
+                self.at = b
                 return (b, K.INFLOW_CHANGE)
         return None
 
@@ -778,14 +781,18 @@ class InflowSchedule:
         return kind is K.INFLOW_CHANGE
 
     def fire(self, state, kind, t):
-        """r0 jumps or changes slope at t: the wall emits, the pouring stops, or a zone is born."""
+        """r0 jumps or changes slope at t: the wall emits, the pouring stops, or a zone is born.
+
+        r0 is read at the breakpoint itself: in float mode a tie taken by rank may fire it a
+        rounding later, when r0 has already left 0 by a rounding."""
+        b = self.at if self.at is not None and state.policy.same(self.at, t, "t") else t
         self.done = t
         f = state.inflow
-        before, after = f.left(t), f.right(t)
+        before, after = f.left(b), f.right(b)
         z = state.wall_zone
         touched = [self]
         emitted = None
-        ramps_up = after == 0 and f.slope(t) > 0
+        ramps_up = after == 0 and f.slope(b) > 0
         if z is not None:
             if after > 0:
                 emitted, more = state.wall.emit(state, t, jump=before != after)
@@ -796,10 +803,10 @@ class InflowSchedule:
             # r0 reaches 0 (by a jump or a ramp) and ramps up at once: the grains that leave the
             # wall at this instant carry r = 0, so the zone ends there with a tail, and a new zone
             # is born by the ramp (docs/model.md §3.3)
-            emitted, more = self.birth(state, t)
+            emitted, more = self.birth(state, t, b)
             return Fired(K.POURING_STOPPED, state.model.zero, emitted, stopped.touched + more)
         if (after > 0 and before == 0) or ramps_up:
-            emitted, more = self.birth(state, t)
+            emitted, more = self.birth(state, t, b)
             return Fired(K.POURING_STARTED, state.model.zero, emitted, touched + more)
         return Fired(None, touched=touched)
 
@@ -812,29 +819,30 @@ class InflowSchedule:
         wall.zone = None
         return Fired(K.POURING_STOPPED, zero, None, touched + tail.settle(state, t), gone=(wall,))
 
-    def birth(self, state, t):
+    def birth(self, state, t, at=None):
         """A zone is born at the wall, and the wall emits for the first time (docs/model.md §3.1, §3.2, §3.3).
 
         A jump of r0 gives a regime-A front at -v. An inflow that ramps up from 0 gives a regime-B
         front at the speed of the self-similar birth (``laws.ramp_birth_front_speed``). Returns
-        ``(emitted, touched)``.
+        ``(emitted, touched)``. The inflow is read at ``at`` (its breakpoint; t by default).
         """
         m = state.model
         x = m.zero
         f = state.inflow
+        at = t if at is None else at
         below = state.zones[-1] if state.zones else None
         g_val, g_slope, _ = state.static_ahead(below, x)
-        if f.right(t) > 0:
+        if f.right(at) > 0:
             regime, s = Regime.A, laws.front_regime_A_speed(m)
         else:
-            regime, s = Regime.B, laws.ramp_birth_front_speed(m, f.slope(t), g_slope)
+            regime, s = Regime.B, laws.ramp_birth_front_speed(m, f.slope(at), g_slope)
         front = Front(regime, x, t, s, state.paths.track)
         front.ahead = g_slope
         up, down = state.new_families()
         D = laws.front_emitted_deficit(m, s, g_slope)
         sigma = laws.slope_from_deficit(m, D)
         up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t), D)
-        E = laws.wall_emitted_excess(m, D, state.inflow.slope(t))
+        E = laws.wall_emitted_excess(m, D, f.slope(at))
         R_x = laws.slope_from_excess(m, E)
         down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t), E)
         z = state.new_zone(up, down, front, state.wall)
