@@ -129,6 +129,29 @@ def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     return not rises and abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
 
 
+def _collapse(state, edge, end, t, x, h):
+    """The end segment beside ``edge`` (the lower edge for end=0, the upper for end=-1) is empty
+    (``_empty_at``): it is static ground now, with the heights it has, and the edge stands at the
+    segment's far end, the nearest break (absorbed there) or the zone's other edge. Returns that
+    place (docs/model.md §3.3)."""
+    z = edge.zone
+    m = state.model
+    x_b = _stretch_end(state, z, end, t)
+    h_b = z.h_at(m, x_b, t, end)
+    if end == 0:
+        h_x, h_b = laws.empty_stretch_heights(m, h, h_b)
+    else:
+        h_b, h_x = laws.empty_stretch_heights(m, h_b, h)
+    edge.trail = (x, h_x, z.up.slope(end))
+    state.commit_trail(edge, x_b, h_b, t)
+    edge.trail = None
+    for fam in (z.up, z.down):
+        if fam.breaks and state.policy.same(fam.x_of(fam.breaks[end], t), x_b, "x"):
+            fam.absorb_lower(t, x_b) if end == 0 else fam.absorb_upper(t, x_b)
+    edge.anchor(x_b, t, edge.speed)
+    return x_b
+
+
 def _carries_step(state, up, end):
     """True when the uphill break at this end of the family is a step in h (a jump of w)."""
     if not up.breaks:
@@ -309,7 +332,7 @@ class Front(Boundary):
         self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
         touched = [self, z]
         while self.regime is not Regime.A and _empty_at(state, z, 0, t, x, h, D, E):
-            x = self._collapse(state, t, x, h)
+            x = _collapse(state, self, 0, t, x, h)
             touched.append(z.upper)
             x, h, D, E, r_front = z.edge_state(m, 0, t)
             self.regime = laws.front_regime(m, self.regime, r_front, E, state.r_slack(h, t))
@@ -339,24 +362,6 @@ class Front(Boundary):
         self.trail = None
         emitted, more = _emit_uphill(state, z, t, x, g_val, laws.front_emitted_deficit(m, s, g_slope), True)
         return emitted, touched + more
-
-    def _collapse(self, state, t, x, h):
-        """The segment above is empty: it is static ground now, and the front stands at its upper
-        end, the lowest break above (absorbed there) or the zone's upper edge. Returns that place."""
-        z = self.zone
-        up, down = z.up, z.down
-        x_b = _stretch_end(state, z, 0, t)
-        h_x, h_b = laws.empty_stretch_heights(state.model, h, z.h_at(state.model, x_b, t, 0))
-        self.trail = (x, h_x, up.slope(0))
-        state.commit_trail(self, x_b, h_b, t)
-        self.trail = None
-        pol = state.policy
-        if up.breaks and pol.same(up.x_of(up.lowest, t), x_b, "x"):
-            up.absorb_lower(t, x_b)
-        if down.breaks and pol.same(down.x_of(down.lowest, t), x_b, "x"):
-            down.absorb_lower(t, x_b)
-        self.anchor(x_b, t, self.speed)
-        return x_b
 
     def law_speed(self, state, t):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``."""
@@ -477,7 +482,7 @@ class Tail(Boundary):
         state.commit_trail(self, x, h, t)
         self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
         while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, z, -1, t, x, h, D, E):
-            x = self._collapse(state, t, x, h)
+            x = _collapse(state, self, -1, t, x, h)
             touched.append(z.lower)
             x, h, D, E, r_minus = z.edge_state(m, -1, t)
             self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
@@ -497,24 +502,6 @@ class Tail(Boundary):
     def _on_lower_edge(self, state, x, t) -> bool:
         """True when the tail at x stands on its zone's lower edge (the zone has no width left)."""
         return state.policy.same(x, self.zone.lower.x(t), "x")
-
-    def _collapse(self, state, t, x, h):
-        """The segment below is empty: it is static ground now, and the tail stands at its lower
-        end, the highest break below (absorbed there) or the zone's lower edge. Returns that place."""
-        z = self.zone
-        up, down = z.up, z.down
-        x_b = _stretch_end(state, z, -1, t)
-        h_b, h_x = laws.empty_stretch_heights(state.model, z.h_at(state.model, x_b, t, -1), h)
-        self.trail = (x, h_x, up.slope(-1))
-        state.commit_trail(self, x_b, h_b, t)
-        self.trail = None
-        pol = state.policy
-        if up.breaks and pol.same(up.x_of(up.highest, t), x_b, "x"):
-            up.absorb_upper(t, x_b)
-        if down.breaks and pol.same(down.x_of(down.highest, t), x_b, "x"):
-            down.absorb_upper(t, x_b)
-        self.anchor(x_b, t, self.speed)
-        return x_b
 
     def law_speed(self, state, t):
         """The speed the laws give this tail now, from its regime and its zone's slopes; on its
