@@ -60,6 +60,12 @@ def test_an_irrational_number_equals_no_float():
     assert x + 0.5 == pytest.approx(2 ** 0.5 + 0.5)          # with a float: a float
 
 
+def test_float_of_a_surd_whose_radicand_is_beyond_floats():
+    """float() stays right when d alone would overflow a float: b sqrt(d) is taken as sqrt(b^2 d)."""
+    x = QuadraticSurd(F(1, 3), F(1, 10**200), F(10**400 * 2))
+    assert float(x) == pytest.approx(1 / 3 + 2 ** 0.5)
+
+
 def test_two_fields_do_not_mix():
     """A number of Q(sqrt 2) and one of Q(sqrt 3) in one operation: refused, naming float mode."""
     with pytest.raises(tfe.UnsupportedRegimeError, match="float mode"):

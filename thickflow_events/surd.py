@@ -213,7 +213,8 @@ class QuadraticSurd:
     # --- conversions ---------------------------------------------------------------------------
 
     def __float__(self):
-        return float(self.a) + float(self.b) * math.sqrt(float(self.d))
+        # b sqrt(d) as the root of b^2 d, whose float stays in range when d alone does not
+        return float(self.a) + math.copysign(math.sqrt(float(self.b * self.b * self.d)), float(self.b))
 
     def __repr__(self):
         return f"QuadraticSurd('{self.a}', '{self.b}', '{self.d}')"
