@@ -364,8 +364,11 @@ class Front(Boundary):
         return emitted, touched + more
 
     def law_speed(self, state, t):
-        """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``."""
+        """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``;
+        on its zone's upper edge (nothing rolls, the zone freezes now), that edge's speed."""
         z = self.zone
+        if not state.is_wall(z.upper) and state.policy.same(self.x(t), z.upper.x(t), "x"):
+            return z.upper.speed
         ahead = self.ahead if self.ahead is not None else state.model.zero
         return laws.front_speed(state.model, self.regime, z.up.offset(0), z.down.offset(0), ahead)
 
