@@ -367,7 +367,7 @@ class Front(Boundary):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``;
         on its zone's upper edge (nothing rolls, the zone freezes now), that edge's speed."""
         z = self.zone
-        if not state.is_wall(z.upper) and state.policy.same(self.x(t), z.upper.x(t), "x"):
+        if z.is_spent(state, t):
             return z.upper.speed
         ahead = self.ahead if self.ahead is not None else state.model.zero
         return laws.front_speed(state.model, self.regime, z.up.offset(0), z.down.offset(0), ahead)
@@ -510,7 +510,7 @@ class Tail(Boundary):
         """The speed the laws give this tail now, from its regime and its zone's slopes; on its
         zone's lower edge (nothing rolls, the zone freezes now), that edge's speed."""
         z = self.zone
-        if self._on_lower_edge(state, self.x(t), t):
+        if z.is_spent(state, t):
             return z.lower.speed
         return laws.tail_speed(state.model, self.regime, z.up.offset(-1), z.down.offset(-1))
 

@@ -207,6 +207,15 @@ def _approx(value: Any) -> str:
 
 # --- the parser -------------------------------------------------------------------------------------
 
+def _number_type_flags(parser: argparse.ArgumentParser, float_when: str = "any value has a decimal point") -> None:
+    """``--exact`` / ``--float``, one of the two, into ``exact`` (None: decided by the values)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
+                       help="exact rational arithmetic (the default when every value is rational)")
+    group.add_argument("--float", dest="exact", action="store_const", const=False,
+                       help=f"float arithmetic (the default when {float_when})")
+
+
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
     from . import __version__
     p = argparse.ArgumentParser(prog="thickflow", description=(__doc__ or "").splitlines()[0],
@@ -231,11 +240,7 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     run.add_argument("--every", type=_positive_int, metavar="N",
                      help="events between checkpoints (default 100000; needs --checkpoint)")
     run.add_argument("--resume", metavar="FILE", help="resume from a checkpoint; --events/--periods count from there")
-    mode = run.add_mutually_exclusive_group()
-    mode.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
-                      help="exact rational arithmetic (the default when every value is rational)")
-    mode.add_argument("--float", dest="exact", action="store_const", const=False,
-                      help="float arithmetic (the default when any value has a decimal point)")
+    _number_type_flags(run)
     span = run.add_mutually_exclusive_group()
     span.add_argument("--periods", type=_positive_int, help="number of periods (two events each; default 10)")
     span.add_argument("--events", type=_positive_int, help="number of events")
@@ -266,11 +271,7 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     fig.add_argument("--until", type=_number, metavar="T",
                      help="scenario only: draw up to the time T (default: the time of 6 periods of the "
                           "paper's problem with this r0)")
-    fmode = fig.add_mutually_exclusive_group()
-    fmode.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
-                       help="exact rational arithmetic (the default when every value is rational)")
-    fmode.add_argument("--float", dest="exact", action="store_const", const=False,
-                       help="float arithmetic (the default when any value has a decimal point)")
+    _number_type_flags(fig)
     fig.add_argument("--periods", type=_positive_int,
                      help="periods drawn by figures 2, 3 and layers (defaults 4, 6, 6)")
     fig.add_argument("--period", type=_positive_int, help="the period figure 1 shows (default 1)")
@@ -284,11 +285,7 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     sw.add_argument("--stall", type=_stall_list, default=[10], help="list of stall numbers N (default 10)")
     sw.add_argument("--observables", help="comma-separated observables (default: layer_width, front, "
                                           "wall_slope, emitted_slope, wall_height, time)")
-    smode = sw.add_mutually_exclusive_group()
-    smode.add_argument("--exact", dest="exact", action="store_const", const=True, default=None,
-                       help="exact rational arithmetic (the default when every value is rational)")
-    smode.add_argument("--float", dest="exact", action="store_const", const=False,
-                       help="float arithmetic (the default when any value is a float)")
+    _number_type_flags(sw, "any value is a float")
     sw.add_argument("--workers", type=_positive_int, help="run the points in a pool of this many processes")
     sw.add_argument("-o", "--output", metavar="FILE", help="write the CSV to FILE instead of standard output")
     return p, {"run": run, "figure": fig, "sweep": sw}

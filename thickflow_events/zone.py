@@ -87,6 +87,11 @@ class Zone:
         """The place this owner's events are reported at: the lower edge."""
         return self.lower.x(t)
 
+    def is_spent(self, state, t) -> bool:
+        """True when the edges stand together (within rounding) below a tail: nothing rolls, and
+        the zone freezes now. A zone born at the wall starts with no width and is not spent."""
+        return not state.is_wall(self.upper) and state.policy.same(self.lower.x(t), self.upper.x(t), "x")
+
     # --- the interior certificate --------------------------------------------------------------
 
     def certificate(self, state, t):
@@ -95,7 +100,7 @@ class Zone:
         best = None
         self.split_at = None
         self.doubt = 0
-        if not state.is_wall(hi) and state.policy.same(lo.x(t), hi.x(t), "x"):
+        if self.is_spent(state, t):
             return (t, EventKind.ZONE_FROZEN)           # its edges stand together: nothing rolls
         if lo.speed > hi.speed:
             x_lo, x_hi = self.interval(t)
