@@ -196,20 +196,20 @@ def test_ctrl_c_writes_a_last_checkpoint_and_exits_130(tmp_path):
 
 @pytest.mark.parametrize("fmt", ["csv", "json", "table"])
 def test_a_refusal_mid_run_keeps_the_events_so_far(capsys, tmp_path, fmt):
-    """A run the engine refuses after 4 events exits 3 with one line; the output holds those 4
+    """A run the engine refuses after 5 events exits 3 with one line; the output holds those 5
     events (json stays valid and says why it stopped)."""
     path = tmp_path / f"out.{fmt}"
-    code, err = fails(capsys, "run", "--inflow", "0:1,9:1,9:0", "--far", "wall:-2", "--events", "50",
+    code, err = fails(capsys, "run", "--inflow", "0:1,10:1,11:0", "--far", "wall:-2", "--events", "50",
                       "--format", fmt, "-o", str(path))
-    assert code == 3 and len(err.splitlines()) == 1 and err.startswith("thickflow run: unsupported: tail")
+    assert code == 3 and len(err.splitlines()) == 1 and err.startswith("thickflow run: unsupported: front")
     text = path.read_text()
     if fmt == "csv":
-        assert [row.split(",")[0] for row in text.splitlines()] == ["n", "1", "2", "3", "4"]
+        assert [row.split(",")[0] for row in text.splitlines()] == ["n", "1", "2", "3", "4", "5"]
     elif fmt == "json":
         data = json.loads(text)
-        assert [e["n"] for e in data["events"]] == [1, 2, 3, 4] and data["summary"]["stopped"].startswith("unsupported")
+        assert [e["n"] for e in data["events"]] == [1, 2, 3, 4, 5] and data["summary"]["stopped"].startswith("unsupported")
     else:
-        assert "stopped after 4 events: unsupported: tail" in text and "pouring_stopped" in text
+        assert "stopped after 5 events: unsupported: front" in text and "pouring_stopped" in text
 
 
 # --- file errors ------------------------------------------------------------------------------------
@@ -446,3 +446,31 @@ def test_record_and_exports_become_dataframes(capsys, tmp_path):
         assert list(fractions["time"]) == [PAPER.event_time(n) for n in range(1, 7)]
         assert fractions["x"].iloc[0] == Fraction(-13, 5) and list(fractions["kind"])[:2] == ["front_A_to_B",
                                                                                               "uphill_at_wall"]
+
+
+@pytest.mark.parametrize("skip", [0, 7])
+def test_the_batched_float_checks_of_the_paper_report_what_checking_each_event_reports(skip):
+    """The summary's float checks, fed a batch at a time on arrays, give the same worst difference,
+    the same place and the same rows as checking each stall on its own, also after a resume (the
+    first stall's predecessor unknown); and a stall moved by 1e-6 is the worst, where it was moved."""
+    from thickflow_events.cli import _STALLS, _Paper
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0)
+    for _ in range(skip):
+        sim.step()
+    one, batched = _Paper(sim, 1e-9), _Paper(sim, 1e-9)
+    events = [sim.step() for _ in range(2500)]
+    at = next(i for i in range(1200, 1210) if events[i].kind in _STALLS and events[i].index % 2)
+    moved = events[at]
+    events[at] = type(moved)(index=moved.index, time=moved.time, x=moved.x * (1 + 1e-6), kind=moved.kind,
+                               emitted=moved.emitted, front_speed=moved.front_speed)
+    for ev in events:
+        if ev.kind in _STALLS:
+            one.add(ev)
+    for start in range(0, len(events), 333):
+        batched.add_batch(events[start:start + 333])
+    for a, b in zip(one.checks(), batched.checks()):
+        assert a.report() == b.report()
+    assert batched.positions.worst_m == (moved.index + 1) // 2
+    assert batched.positions.worst == pytest.approx(1e-6, rel=1e-6)
+    assert not batched.positions.agrees and batched.slopes.agrees
+    assert batched.out_of_step == one.out_of_step

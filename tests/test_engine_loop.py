@@ -49,13 +49,15 @@ def test_a_jump_reaching_a_closed_wall_that_cannot_hold_is_refused_not_looped(in
           pile=[(F(-1, 250), F(818, 25)), (F(-3, 2500), 33), (0, F(159, 5))], far=tfe.ClosedWall(at=F(-1, 250))),
      F(199, 75)),
 ])
-def test_a_detachment_on_a_reflected_step_is_refused_not_looped(kwargs, when):
-    """r reaching 0 on a step of h that a closed wall reflected is refused once, not split and frozen forever."""
+def test_a_detachment_on_a_reflected_step_while_r_falls_is_refused_not_looped(kwargs, when):
+    """r reaching 0 below a step of h that a closed wall reflected, while R_x < k theta_f there,
+    would leave the part above on the ground laid below, filled exactly to its top with the step
+    climbing along: that is refused once, by name, not split and frozen forever."""
     model = kwargs.pop("model")
     sim = tfe.Simulation(model, **kwargs)
     with no_hang(), pytest.raises(tfe.UnsupportedRegimeError) as info:
         sim.run_until(when + 1)
-    assert info.value.time == when and "detachment" in info.value.law
+    assert info.value.time == when and "front" in info.value.law and "exactly to its top" in str(info.value)
 
 
 def test_a_lack_of_progress_is_an_error_naming_the_kinds(monkeypatch):

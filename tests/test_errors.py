@@ -126,11 +126,12 @@ def test_model_is_immutable():
 
 
 def test_event_kinds_have_a_fixed_tie_order():
-    """Ties resolve in the documented order: freezing, the inflow, the wall, tails, detachment, fronts, the far end."""
+    """Ties resolve in the documented order: freezing, the inflow, the wall, tails, detachment, fronts, the far end, cliffs."""
     order = [EventKind.ZONE_FROZEN, EventKind.POURING_STOPPED, EventKind.POURING_STARTED,
              EventKind.INFLOW_CHANGE, EventKind.UPHILL_AT_WALL, EventKind.UPHILL_AT_TAIL,
              EventKind.DOWNHILL_AT_TAIL, EventKind.TAIL_A_TO_B, EventKind.DETACHMENT,
              EventKind.DOWNHILL_AT_FRONT, EventKind.UPHILL_AT_FRONT, EventKind.FRONT_AT_STATIC_BREAK,
              EventKind.FRONT_A_TO_B, EventKind.FRONT_AT_EDGE, EventKind.FRONT_AT_CLOSED_WALL,
-             EventKind.DOWNHILL_AT_EDGE, EventKind.DOWNHILL_AT_CLOSED_WALL, EventKind.STEADY_STATE]
+             EventKind.DOWNHILL_AT_EDGE, EventKind.DOWNHILL_AT_CLOSED_WALL, EventKind.FRONT_AT_CLIFF,
+             EventKind.DOWNHILL_AT_CLIFF, EventKind.CLIFF_FILLED, EventKind.STEADY_STATE]
     assert [k.rank for k in order] == list(range(len(order))) and len(EventKind) == len(order)

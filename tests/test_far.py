@@ -104,12 +104,13 @@ def test_closed_cell_stop_freezes_against_the_wall():
     assert sim.mass() == PAPER.v * 40 and sim.outflow() == 0
 
 
-def test_step_reaching_a_tail_is_unsupported_with_time_place_and_law():
-    """A reflected step in h that reaches a tail raises UnsupportedRegimeError naming the law."""
-    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (9, 1), (9, 0)], far=tfe.ClosedWall(at=-2))
+def test_a_step_that_would_climb_with_a_front_is_unsupported_with_time_place_and_law():
+    """r falling to 0 below a reflected step while R_x < k theta_f raises UnsupportedRegimeError
+    naming the law, the time and the place (the wall, where the lowest zone stands)."""
+    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (10, 1), (11, 0)], far=tfe.ClosedWall(at=-2))
     with pytest.raises(tfe.UnsupportedRegimeError) as info:
         list(sim.events())
-    assert "3.5" in info.value.law and info.value.time is not None and info.value.x is not None
+    assert "§3.2" in info.value.law and info.value.time == F(3620, 231) and info.value.x == -2
 
 
 @pytest.mark.parametrize("far,word", [

@@ -928,6 +928,37 @@ class PouringSolution:
         m = _check_index("m", m, 1)
         return self.theta_f - self.v * self.theta_f / (m * (self.v + self.v_u))
 
+    def slopes(self, ms):
+        """Eq. (12) for an array of layers at once: ``slope(m)`` for each entry of ``ms``.
+
+        Parameters
+        ----------
+        ms : numpy.ndarray of int
+            The layers, each >= 1.
+
+        Returns
+        -------
+        numpy.ndarray
+            The slopes, as floats (the closed form evaluated in float arithmetic).
+
+        Raises
+        ------
+        ValueError
+            An entry of ``ms`` is below 1.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> PouringSolution(1, 2, 1, 1).slopes(np.array([1, 2, 4])).round(6).tolist()
+        [0.666667, 0.833333, 0.916667]
+        """
+        import numpy as np
+        ms = np.asarray(ms)
+        if ms.size and ms.min() < 1:
+            raise ValueError(f"ms: every layer must be an int >= 1 (got {int(ms.min())})")
+        theta_f, v, v_u = float(self.theta_f), float(self.v), float(self.v_u)
+        return theta_f - v * theta_f / (ms * (v + v_u))
+
     def wall_height(self, m):
         """Eq. (11): the height at the wall ``h(0, t_{2m}) = m (v + v_u) r0 / v_u``.
 

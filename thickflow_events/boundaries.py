@@ -26,6 +26,9 @@ kind                       owner                 what happens
 ``downhill_at_edge``       ``OpenEdgeBoundary``  a downhill break leaves over the edge (3.5)
 ``downhill_at_closed_wall`` ``ClosedWallBoundary`` a downhill break is reflected (3.5)
 ``steady_state``           ``OpenEdgeBoundary``  the pile on a table reaches its steady state (3.5)
+``front_at_cliff``         ``Front``             a front reaches the foot of a cliff (3.2)
+``downhill_at_cliff``      ``CliffFoot``         a downhill break reaches a cliff's foot (3.2)
+``cliff_filled``           ``CliffFoot``         the deposit reaches the cliff's top (3.2)
 =========================  ====================  ================================================
 
 ``fire(state, kind, t)`` returns a ``Fired`` record naming the owners whose certificates may have
@@ -55,7 +58,7 @@ from .events import EventKind, Fired, Regime
 from .kinematics import anchored, decay_time, meeting_time
 
 __all__ = ["Boundary", "InflowWall", "Front", "Tail", "OpenEdgeBoundary", "ClosedWallBoundary",
-           "InflowSchedule"]
+           "CliffFoot", "InflowSchedule"]
 
 K = EventKind
 
@@ -150,6 +153,14 @@ def _collapse(state, edge, end, t, x, h):
             fam.absorb_lower(t, x_b) if end == 0 else fam.absorb_upper(t, x_b)
     edge.anchor(x_b, t, edge.speed)
     return x_b
+
+
+def _overtops(state, z, x, t, top):
+    """True when the grains at the zone's lower end x, stopped there, would stand at least as high
+    as ``top``: h = R / k with r = 0 (docs/model.md §3.2, §3.5)."""
+    m = state.model
+    h_full = laws.closed_wall_height(m, z.R_at(m, x, t, 0))
+    return top - h_full <= state.r_slack(h_full, t)
 
 
 def _carries_step(state, up, end):
@@ -353,15 +364,39 @@ class Front(Boundary):
             self.ahead = None
             self.trail = (x, h, laws.frozen_slope(m, z.up.slope(0), s))
             return emitted, touched
+        continuous = True
         if g_val - h > state.r_slack(h, t):
-            raise UnsupportedRegimeError(
-                law="front (docs/model.md §3.2)",
-                detail=f"the front reaches a cliff: the static ground ahead stands {g_val - h} above the zone; "
-                       f"the laws cover a front over continuous ground")
+            # A cliff stands ahead. Only a jump of r that fills it to the top can go on over it at
+            # once, leaving a step of h behind (docs/model.md §3.2); a front that reaches a cliff
+            # without one is stopped at its foot (``CliffFoot``, by ``fire``).
+            if self.regime is not Regime.A or not _overtops(state, z, x, t, g_val):
+                raise UnsupportedRegimeError(
+                    law="front (docs/model.md §3.2)",
+                    detail=f"the front meets a cliff other than by reaching its foot: the static ground "
+                           f"ahead stands {g_val - h} above the zone")
+            r_over = laws.rolling_thickness(m, z.R_at(m, x, t, 0), g_val)
+            if not state.policy.positive(r_over, "r", g_val) and not laws.front_advances(m, E):
+                raise UnsupportedRegimeError(
+                    law="front (docs/model.md §3.2)",
+                    detail=f"the grains fill a cliff of height {g_val - h} exactly to its top while "
+                           f"R_x <= k theta_f (E = {E}): the step of h would climb with the zone's lower "
+                           f"edge, which the laws do not cover")
+            continuous = False
         self.ahead = g_slope
         self.trail = None
-        emitted, more = _emit_uphill(state, z, t, x, g_val, laws.front_emitted_deficit(m, s, g_slope), True)
+        emitted, more = _emit_uphill(state, z, t, x, g_val, laws.front_emitted_deficit(m, s, g_slope),
+                                     continuous)
         return emitted, touched + more
+
+    def cliff_top(self, state, t, x):
+        """The top of the cliff whose foot the front has reached at x, or None: None also when the
+        front's jump of r fills the cliff to its top at once (it then goes on over it)."""
+        z = self.zone
+        g_val, _, _ = state.static_ahead(state.below(z), x)
+        h = z.h_at(state.model, x, t, 0)
+        if g_val - h <= state.r_slack(h, t) or _overtops(state, z, x, t, g_val):
+            return None
+        return g_val
 
     def law_speed(self, state, t):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``;
@@ -439,6 +474,14 @@ class Front(Boundary):
         elif kind is not K.FRONT_AT_STATIC_BREAK:                 # it reached the far boundary
             state.paths.close(self, t)
             return state.far.receive(state, z, t, gone=(self,))
+        if self.regime is not Regime.RETREAT:
+            if not state.policy.exact:
+                self._snap_to_break(state, t)
+                x = self.x(t)
+            top = self.cliff_top(state, t, x)
+            if top is not None:                                    # it stops at the foot of a cliff
+                state.paths.close(self, t)
+                return CliffFoot(x, top, state.model.zero).receive(state, z, t, gone=(self,))
         emitted, touched = self.settle(state, t)
         if kind is K.DOWNHILL_AT_FRONT or kind is K.UPHILL_AT_FRONT:
             touched.append(z.upper)               # it may have read the break just absorbed
@@ -502,6 +545,26 @@ class Tail(Boundary):
             touched.append(above.lower)
         return touched
 
+    def _meet_step(self, state, t, x):
+        """A step of h, higher on its downhill side, reaches the tail from below (docs/model.md §3.3).
+
+        Above the tail nothing rolls, so the step stops there: the ground laid so far ends at x at
+        the zone's height above the step, and the tail lays the ground that follows from the
+        height below it, leaving a cliff at x. The tail's jump r- loses the step's jump of r, as
+        ``settle`` reads it on the segment below the step; a regime-B tail (r- = 0) cannot lose it.
+        """
+        m = state.model
+        z = self.zone
+        _, h, _, _, r_minus = z.edge_state(m, -1, t)
+        jump = laws.rolling_jump_across_step(m, h - z.h_at(m, x, t, -2))      # r above less r below
+        if r_minus - jump < -state.r_slack(h, t):
+            raise UnsupportedRegimeError(
+                law="tail (docs/model.md §3.3)",
+                detail=f"a step of h reaches the tail with a jump of r of {jump} across it, more than "
+                       f"the tail's r- = {r_minus}: r would be negative below the step")
+        state.commit_trail(self, x, h, t)
+        self.trail = None
+
     def _on_lower_edge(self, state, x, t) -> bool:
         """True when the tail at x stands on its zone's lower edge (the zone has no width left)."""
         return state.policy.same(x, self.zone.lower.x(t), "x")
@@ -544,7 +607,8 @@ class Tail(Boundary):
         z = self.zone
         x = self.x(t)
         if kind is K.UPHILL_AT_TAIL:
-            _refuse_step(state, z, -1, "tail")
+            if _carries_step(state, z.up, -1):
+                self._meet_step(state, t, x)
             z.up.absorb_upper(t, x)
         elif kind is K.DOWNHILL_AT_TAIL:
             z.down.absorb_upper(t, x)
@@ -704,6 +768,8 @@ class ClosedWallBoundary(_FarBoundary):
     path_kind = "closed"
     arrival_kind = K.FRONT_AT_CLOSED_WALL
     downhill_kind = K.DOWNHILL_AT_CLOSED_WALL
+    #: the law it follows, as an ``UnsupportedRegimeError`` names it
+    law = "closed wall (docs/model.md §3.5)"
 
     def settle(self, state, t):
         """Emit what keeps r = 0 at the wall; or, when that law fails, let the zone detach from the
@@ -715,7 +781,7 @@ class ClosedWallBoundary(_FarBoundary):
             _, h, _, _, r = z.edge_state(m, 0, t)
             if state.policy.positive(r, "r", h):
                 raise UnsupportedRegimeError(
-                    law="closed wall (docs/model.md §3.5)", x=self.at,
+                    law=self.law, x=self.at,
                     detail=f"a jump r- = {r} arrives while R_x = {R_x} < k theta_f: the step it reflects "
                            f"would leave the wall as a retreating front carrying a jump of h, which the "
                            f"laws do not cover")
@@ -734,6 +800,65 @@ class ClosedWallBoundary(_FarBoundary):
 
     def check_edge(self, state, t, r, h, tol) -> None:
         assert abs(r) <= tol, f"r = {r} at the closed wall"
+
+
+class CliffFoot(ClosedWallBoundary):
+    """The foot of a cliff of static ground that a zone's front has reached (docs/model.md §3.2).
+
+    No grains pass the face, so the foot holds r = 0 as a closed wall does (§3.5): it reflects
+    what arrives and the deposit rises there, until it reaches the cliff's top ``height``; a front
+    then goes on over the ground beyond. One object for each time a zone reaches a cliff.
+    """
+
+    __slots__ = ()
+    path_kind = "cliff"
+    arrival_kind = K.FRONT_AT_CLIFF
+    downhill_kind = K.DOWNHILL_AT_CLIFF
+    law = "foot of a cliff (docs/model.md §3.2, §3.5)"
+
+    def settle(self, state, t):
+        """As a closed wall; but once the grains stopped here stand as high as the top (a jump of r
+        arrived, or the deposit has risen to it), a front goes on over the ground beyond."""
+        z = self.zone
+        if not _overtops(state, z, self.at, t, self.height):
+            return super().settle(state, t)
+        front = Front(Regime.B, self.at, t, state.model.zero, state.paths.track)
+        z.set_lower(front)
+        state.paths.close(self, t)
+        self.zone = None
+        emitted, touched = front.settle(state, t)
+        return emitted, touched, (self,)
+
+    def certificate(self, state, t):
+        """The next downhill break to arrive, or the deposit reaching the top, whichever is first."""
+        z = self.zone
+        if z is None:
+            return None
+        m = state.model
+        best = super().certificate(state, t)
+        gap = self.height - laws.closed_wall_height(m, z.R_at(m, self.at, t, 0))
+        if gap > 0:                  # else it is already full: settle has let a front go on
+            when = decay_time(t, gap, -laws.height_rate(m, z.up.offset(0)))
+            if when is not None:
+                best = _earlier(best, (when, K.CLIFF_FILLED), state.policy)
+        return best
+
+    def fire(self, state, kind, t):
+        if kind is K.CLIFF_FILLED:
+            z = self.zone
+            emitted, touched, gone = self.settle(state, t)
+            return Fired(kind, self.at, emitted, touched + [z.upper], gone=gone)
+        return super().fire(state, kind, t)
+
+    def can_fire(self, state, kind) -> bool:
+        return (kind is K.CLIFF_FILLED and self.zone is not None) or super().can_fire(state, kind)
+
+    def cell_period(self, model):
+        return None
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        assert abs(r) <= tol and h <= self.height + tol, (
+            f"r = {r}, h = {h} at the foot of a cliff of top {self.height}")
 
 
 class InflowSchedule:

@@ -6,8 +6,8 @@ They are those of docs/model.md §5 and the engine's own bookkeeping. Each has a
 - ``"mass balance"``: mass + outflow = initial mass + inflow mass (exact in exact mode);
 - ``"r >= 0"``: the rolling layer is nowhere negative;
 - ``"h >= initial pile"``: the static height never falls below the pile at t = 0;
-- ``"h continuous"``: h jumps only at the pile's own cliffs (and at the steps a closed wall
-  reflects);
+- ``"h continuous"``: h jumps only at the pile's own cliffs (and at the steps a closed wall or
+  the foot of a cliff reflects);
 - ``"static ground"``: where nothing rolled since the previous check, h is unchanged; left of
   every place a zone ever reached, h is the initial pile (see ``check_invariants`` for when this
   can be decided);
@@ -15,7 +15,8 @@ They are those of docs/model.md §5 and the engine's own bookkeeping. Each has a
 - ``"zones"``: zones ordered, not inverted, inside the domain [far boundary, 0];
 - ``"characteristics"``: in each family, segments and breaks in step and ordered, every break
   inside its zone, each segment's offset that of its slope, the family moving at its law's speed,
-  and the uphill invariant continuous across its breaks (but for a closed wall's steps);
+  and the uphill invariant continuous across its breaks (but for the steps a closed wall or the
+  foot of a cliff reflects);
 - ``"edge laws"``: each front, tail, wall and far boundary obeys its law on the zone's side (the
   value of r there, and the speed its law gives);
 - ``"event times"``: no live event in the past, the kept history in time order, and time never
@@ -100,7 +101,8 @@ def check_invariants(sim) -> None:
         return ALLOWANCE * pol.slack(what, value)
 
     far = state.far
-    closed = far is not None and far.cell_period(m) is not None
+    # steps of h arise where grains are stopped: at a closed wall, or at the foot of a cliff
+    closed = (far is not None and far.cell_period(m) is not None) or bool(state.initial.jumps)
 
     # --- event times ---------------------------------------------------------------------------
     seen = _SEEN.get(sim)

@@ -475,6 +475,23 @@ class _Check:
         else:
             self.last.append((m, measured, formula))
 
+    def add_floats(self, ms: Any, measured: Any, formula: Any) -> None:
+        """``add`` for each entry of three numpy arrays, in float mode (one pass, no loop per row)."""
+        import numpy as np
+        n = len(ms)
+        if not n:
+            return
+        scale = np.abs(formula)
+        rel = np.abs(measured - formula) / np.where(scale == 0, 1.0, scale)
+        i = int(np.argmax(rel))
+        if rel[i] > self.worst or self.worst_m is None:
+            self.worst, self.worst_m = float(rel[i]), int(ms[i])
+        room = max(SHOW - self.count, 0)
+        self.count += n
+        for j in [*range(min(room, n)), *range(max(room, n - SHOW), n)]:
+            (self.first if j < room else self.last).append(
+                (int(ms[j]), float(measured[j]), float(formula[j])))
+
     @property
     def agrees(self) -> bool:
         return self.equal == self.count if self.exact else self.worst <= self.rtol
@@ -536,6 +553,35 @@ class _Paper:
         self.prev = (m, ev.x)
         if ev.emitted is not None:
             self.slopes.add(m, ev.emitted, oracle.slope(m + 1))
+
+    def add_batch(self, batch: list[Event]) -> None:
+        """``add`` for every stall of a batch of events; in float mode, on arrays."""
+        stalls = [ev for ev in batch if ev.kind in _STALLS]
+        if self.slopes.exact:
+            for ev in stalls:
+                self.add(ev)
+            return
+        import numpy as np
+        odd = [ev for ev in stalls if ev.index % 2]
+        self.out_of_step += len(stalls) - len(odd)
+        if not odd:
+            return
+        ms = np.array([(ev.index + 1) // 2 for ev in odd])
+        xs = np.array([ev.x for ev in odd], dtype=float)
+        lam = float(self.lam)
+        self.positions.add_floats(ms, xs, -ms * lam)           # eq. (8): x_m = -m lambda
+        prev = self.prev if self.prev is not None else (-1, 0.0)
+        before_m = np.concatenate(([prev[0]], ms[:-1]))
+        before_x = np.concatenate(([float(prev[1])], xs[:-1]))
+        follows = before_m == ms - 1
+        widths = (before_x - xs)[follows]
+        self.widths.add_floats(ms[follows], widths, np.full(len(widths), lam))
+        self.prev = (int(ms[-1]), float(xs[-1]))
+        emits = [j for j, ev in enumerate(odd) if ev.emitted is not None]
+        if emits:
+            em = ms[emits]
+            self.slopes.add_floats(em, np.array([odd[j].emitted for j in emits], dtype=float),
+                                   self.oracle.slopes(em + 1))
 
     def checks(self) -> list[_Check]:
         return [self.widths, self.positions, self.slopes]
@@ -895,10 +941,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
                         out.events(batch)
                         for kind, c in Counter([ev.kind for ev in batch]).items():
                             counts[kind] = counts.get(kind, 0) + c
-                        if paper_add is not None:
-                            for ev in batch:
-                                if ev.kind in _STALLS:
-                                    paper_add(ev)
+                        if paper is not None:
+                            paper.add_batch(batch)
                     if len(batch) < n:
                         stopped = f"no event is left after event {sim.event_count}"
                         break

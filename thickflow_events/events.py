@@ -39,6 +39,9 @@ class EventKind(str, enum.Enum):
     FRONT_AT_CLOSED_WALL = "front_at_closed_wall"
     DOWNHILL_AT_EDGE = "downhill_at_edge"
     DOWNHILL_AT_CLOSED_WALL = "downhill_at_closed_wall"
+    FRONT_AT_CLIFF = "front_at_cliff"
+    DOWNHILL_AT_CLIFF = "downhill_at_cliff"
+    CLIFF_FILLED = "cliff_filled"
     STEADY_STATE = "steady_state"
 
     @property

@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from . import laws
 from .checks import check_state
-from .boundaries import ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
+from .boundaries import CliffFoot, ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
 from .errors import UnsupportedRegimeError
 from .events import EventKind, Regime
 from .numbers import unlimited_digits
@@ -55,6 +55,8 @@ def _edge(b) -> dict:
     out = {"kind": b.path_kind}
     if b.regime is not None:
         out["regime"] = b.regime.value
+    if b.path_kind == CliffFoot.path_kind:
+        out.update({"at": _num(b.at), "height": _num(b.height)})
     if b.path_kind in ("front", "tail"):
         out.update({"x0": _num(b.x0), "t0": _num(b.t0),
                     "ahead": None if getattr(b, "ahead", None) is None else _num(b.ahead),
@@ -209,6 +211,9 @@ def _read_edge(rd, obj, field, kinds, far):
     kind = _get(obj, "kind", f"{field}.kind", str)
     if kind not in kinds:
         raise ValueError(f"checkpoint field {field}.kind must be one of {kinds} (got {kind!r})")
+    if kind == CliffFoot.path_kind:
+        at = rd.num(_get(obj, "at", f"{field}.at"), f"{field}.at")
+        return CliffFoot(at, rd.num(_get(obj, "height", f"{field}.height"), f"{field}.height"), 0 * at)
     if kind not in _REGIMES:
         return far
     regime = _get(obj, "regime", f"{field}.regime")
@@ -332,7 +337,7 @@ def from_json(cls, text: str):
     state.schedule.done = done
     zones, fields = [], []
     saved = _get(data, "zones", "zones", list)
-    lower_kinds = ("front",) if far is None else ("front", far.path_kind)
+    lower_kinds = ("front", CliffFoot.path_kind) + (() if far is None else (far.path_kind,))
     for i, zd in enumerate(saved):
         f = f"zones[{i}]"
         up = _read_family(rd, _get(zd, "up", f"{f}.up", dict), f"{f}.up", "uphill", laws.uphill_speed(model))

@@ -71,6 +71,7 @@ __all__ = [
     "rolling_jump_across_step",
     "open_edge_is_steady",
     "cell_period",
+    "height_rate",
     "inflow_mass",
     "layer_width",
     "rolling_magnitude",
@@ -375,6 +376,11 @@ def front_regime_B_speed_from_excess(model, excess, g_slope):
 def edge_flux(model, r):
     """The flux of grains over an open edge: ``v r`` (docs/model.md §3.5)."""
     return model.v * r
+
+
+def height_rate(model, deficit):
+    """``h_t = v_u (theta_f - h_x)`` where grains roll, at a place that stands still (docs/model.md §1)."""
+    return model.v_u * deficit
 
 
 def closed_wall_height(model, R):

@@ -67,6 +67,7 @@ _STYLE = {
     "wall": {"color": "0.4", "linestyle": "-", "linewidth": 3.0},
     "edge": {"color": "tab:brown", "linestyle": ":", "linewidth": 3.0},
     "closed": {"color": "0.2", "linestyle": "-", "linewidth": 3.0},
+    "cliff": {"color": "tab:brown", "linestyle": "-", "linewidth": 3.0},
 }
 _LABEL = {
     "uphill": "uphill break, speed +v_u\n(breaks of r and h)",
@@ -76,6 +77,7 @@ _LABEL = {
     "wall": "inflow wall",
     "edge": "open edge (grains spill)",
     "closed": "closed wall",
+    "cliff": "foot of a cliff (grains stopped)",
 }
 
 

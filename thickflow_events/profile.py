@@ -62,9 +62,11 @@ def static_between(state, a, b, below, above):
     tb = above.trail[0] if above is not None and above.trail is not None else None
 
     def value(x, side):
-        if ta is not None and x <= ta:
+        # a trail's start is on it from one side only: the ground beyond may step there (a cliff
+        # that a step of h left where it stopped, docs/model.md §3.3)
+        if ta is not None and (x < ta or (x == ta and side == "left")):
             return below.trail_height(x)
-        if tb is not None and x >= tb:
+        if tb is not None and (x > tb or (x == tb and side == "right")):
             return above.trail_height(x)
         return g.value_left(x) if side == "left" else g.value_right(x)
 

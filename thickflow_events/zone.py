@@ -21,7 +21,7 @@ True
 from __future__ import annotations
 
 from . import laws
-from .boundaries import Front, Tail
+from .boundaries import CliffFoot, Front, Tail
 from .errors import UnsupportedRegimeError
 from .events import EventKind, Fired, Regime
 from .kinematics import decay_time
@@ -254,13 +254,6 @@ class Zone:
                 return None if bound is not None and tc > bound else (tc, "step", 0)
         return None
 
-    def _step_at(self, pol, q) -> bool:
-        """True when an uphill break at coordinate q (within rounding) carries a step of h."""
-        up = self.up
-        lo = up.index_left(q - pol.slack("x", q))
-        hi = up.index_right(q + pol.slack("x", q))
-        return any(pol.positive(abs(up.jump(i)), "r", up.value(i, up.breaks[i])) for i in range(lo, hi))
-
     def can_fire(self, state, kind) -> bool:
         """True when an event of ``kind`` is one this zone could fire in its present state."""
         if kind is EventKind.ZONE_FROZEN:
@@ -284,17 +277,9 @@ class Zone:
         m = state.model
         pol = state.policy
         x = self.split_at
-        if isinstance(x, tuple):
-            raise UnsupportedRegimeError(
-                law="detachment (docs/model.md §3.4, §3.5)", x=x[1],
-                detail="a break crosses a step of h reflected by the closed wall and r would drop below "
-                       "0 at once; the laws cover a zero of r that is reached continuously")
+        if isinstance(x, tuple):            # a crossing of a step of h drops r below 0 at once
+            x = x[1]
         qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
-        if self._step_at(pol, qu):
-            raise UnsupportedRegimeError(
-                law="detachment (docs/model.md §3.4, §3.5)", x=x,
-                detail="r reaches 0 on a step of h reflected by the closed wall: the zone above would start "
-                       "with a front on the step, which the laws do not cover")
         upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
         upper_down = self.down.split(qd, t, state.paths.ended_breaks, pol.slack("x", qd))
         old_upper = self.upper
@@ -309,8 +294,16 @@ class Zone:
         touched = tail.settle(state, t)
         r_above = new.edge_state(m, 0, t)[4]
         front.regime = Regime.A if pol.positive(r_above, "r", h) else Regime.B
-        emitted, more = front.settle(state, t)
-        return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower])
+        gone = ()
+        top = front.cliff_top(state, t, x)
+        if top is None:
+            emitted, more = front.settle(state, t)
+        else:                 # on a step of h: the part above stands at the foot of the ground laid below
+            state.paths.close(front, t)
+            fired = CliffFoot(x, top, zero).receive(state, new, t, gone=(front,))
+            emitted, more, gone = fired.emitted, list(fired.touched), fired.gone
+        return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower],
+                     gone=gone)
 
     def _freeze(self, state, t):
         """The edges of the zone met: it vanishes, and everything it covered is static (docs/model.md §3.3)."""

@@ -1,0 +1,221 @@
+"""Grains stopped by a rise of the static ground (docs/model.md §3.2, §3.3), exact and against the grid.
+
+Three laws, each checked exactly in rationals on the engine and against the independent grid
+solver (tests/grid_solver.py, which knows no boundary law: the cliff is only an initial h with a
+jump), with convergence over three resolutions and a negative control:
+
+- **the foot of a cliff.** A front that reaches a cliff whose top stands above the grains is
+  stopped there as at a closed wall; the deposit rises at the foot until it reaches the top, and
+  a front then goes on over the ground beyond;
+- **a jump that overtops a cliff.** A regime-A front whose jump r- would, stopped, stand higher
+  than the cliff goes on over it at once with r- less k H, and leaves a step of h of the cliff's
+  height H behind, climbing at v_u;
+- **a step of h that reaches a tail.** The step stops there: the tail's jump r- loses the step's
+  jump of r, and the ground it lays keeps the step as a cliff. A closed cell whose pouring stops
+  freezes completely against its wall, with that cliff in its deposit.
+
+All with the paper's parameters v = 3/10, v_u = 1, theta_f = 1/2 and r0 = 1.
+"""
+
+import functools
+from fractions import Fraction as F
+
+import numpy as np
+import pytest
+
+import thickflow_events as tfe
+from thickflow_events import boundaries, laws
+
+from grid_solver import GridSolver
+from helpers import PAPER, assert_converges
+
+V, VU, THETA = PAPER.v, PAPER.v_u, PAPER.theta_f
+K = VU / (V + VU)
+RES = (400, 800, 1600)
+
+#: a cliff of height 1/2 at x = -3 that the front reaches in regime B
+TALL = [(-10, F(1, 2)), (-3, F(1, 2)), (-3, 0), (0, 0)]
+#: a cliff of height 1/5 at x = -1 that the front's jump overtops
+LOW = [(-10, F(1, 5)), (-1, F(1, 5)), (-1, 0), (0, 0)]
+#: a closed cell of length 2 whose pouring stops at t = 9
+CELL_STOP = [(0, 1), (9, 1), (9, 0)]
+
+SCENARIOS = {
+    "tall": dict(pile=TALL, r0=1, L=10, far="floor", times=(F(11), F(14), F(16), F(20), F(30))),
+    "low": dict(pile=LOW, r0=1, L=10, far="floor", times=(F(3), F(4), F(8), F(16), F(25))),
+    "cell": dict(inflow=CELL_STOP, L=2, far="closed_wall", times=(F(12), F(31, 2), F(20))),
+}
+
+
+def _kwargs(name):
+    s = SCENARIOS[name]
+    kw = {key: s[key] for key in ("pile", "r0", "inflow") if key in s}
+    if s["far"] == "closed_wall":
+        kw["far"] = tfe.ClosedWall(at=-s["L"])
+    return kw
+
+
+def engine(name, check=False):
+    """The engine through the scenario's times: the events and the profiles at each time."""
+    sim = tfe.Simulation(PAPER, check=check, **_kwargs(name))
+    events, snaps = [], {}
+    for t in SCENARIOS[name]["times"]:
+        while sim.next_event_time() is not None and sim.next_event_time() <= t:
+            events.append(sim.step())
+        sim.run_until(t)
+        snaps[t] = sim.profiles()
+    return sim, events, snaps
+
+
+@functools.lru_cache(maxsize=None)
+def grid(name, n):
+    s = SCENARIOS[name]
+    if "pile" in s:
+        pile = tfe.Simulation(PAPER, r0=1, pile=s["pile"]).initial_pile
+        h0 = lambda x: np.array([float(pile(F(float(c)))) for c in x])   # noqa: E731  (cell centres)
+    else:
+        h0 = None
+    if "inflow" in s:
+        stop = float(s["inflow"][-1][0])
+        inflow = lambda t: 1.0 if t < stop else 0.0                       # noqa: E731
+    else:
+        inflow = float(s["r0"])
+    g = GridSolver(float(V), float(VU), float(THETA), L=float(s["L"]), n_cells=n, far=s["far"],
+                   h0=h0, inflow=inflow)
+    out = {}
+    for t in s["times"]:
+        g.run_until(float(t))
+        out[t] = (g.x.copy(), g.dx, g.r.copy(), g.h.copy())
+    return out
+
+
+def grid_errors(name, snaps):
+    """L1 distances of the grid's h and r from the engine's, summed over the times, per resolution."""
+    eh, er = [], []
+    for n in RES:
+        g = grid(name, n)
+        eh.append(sum(float(np.sum(np.abs(h - snaps[t][1](x))) * dx) for t, (x, dx, r, h) in g.items()))
+        er.append(sum(float(np.sum(np.abs(r - snaps[t][0](x))) * dx) for t, (x, dx, r, h) in g.items()))
+    return eh, er
+
+
+#: the finest L1 errors of h and r (summed over the times) allowed at dx = L/1600
+TOL = {"tall": (0.3, 0.3), "low": (0.3, 0.35), "cell": (0.16, 0.04)}
+#: each halving of dx must cut the error to this share or less: the scheme's dx^(1/2) near jumps
+#: gives 0.72-0.78 here, while a wrong law's error, which tends to the distance between the two
+#: solutions, falls more slowly (0.85 for a foot that holds too long) or not at all
+FALL_HERE = 0.82
+
+
+# --- the foot of a cliff -------------------------------------------------------------------------
+
+def test_a_front_stops_at_the_foot_of_a_cliff_until_the_deposit_reaches_its_top():
+    """The regime-B front reaches x = -3 at 176/15; r = 0 and h = R/k are held there as at a closed
+    wall while h rises at v_u (theta_f - h_x) to the top 1/2, and then a front goes on over the
+    upper ground; the mass balance is exact and every invariant holds after every event."""
+    sim, events, snaps = engine("tall", check=True)
+    kinds = [(e.kind.value, e.time, e.x) for e in events]
+    assert ("front_at_cliff", F(176, 15), -3) in kinds
+    filled = [e for e in events if e.kind.value == "cliff_filled"]
+    assert len(filled) == 1 and filled[0].x == -3
+    r, h = snaps[F(14)]
+    assert r(F(-3)) == 0 and h.left(F(-3)) == F(1, 2) and 0 < h.right(F(-3)) < F(1, 2)
+    assert sim.front is None or sim.front < -3
+    r, h = snaps[F(16)]
+    assert h.left(F(-3)) == F(1, 2) and h.right(F(-3)) < F(1, 2), "not yet full at t = 16"
+    r, h = snaps[F(20)]
+    assert h.left(F(-3)) == h.right(F(-3)) > F(1, 2) and r(F(-3)) > 0 and sim.front < -3, (
+        "the cliff is buried under the zone that went on over it")
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+
+
+def test_the_foot_of_a_cliff_agrees_with_the_grid():
+    """Before, at and after the foot fills, the grid (which only sees an h with a jump) converges to
+    the engine."""
+    _, _, snaps = engine("tall")
+    eh, er = grid_errors("tall", snaps)
+    print(f"\ncliff foot: L1 h {eh}, r {er}")
+    assert_converges(eh, TOL["tall"][0], "cliff foot: L1 of h summed over t = 11 .. 30", fall=FALL_HERE)
+    assert_converges(er, TOL["tall"][1], "cliff foot: L1 of r summed over t = 11 .. 30", fall=FALL_HERE)
+
+
+# --- a jump that overtops a cliff ----------------------------------------------------------------
+
+def test_a_jump_that_overtops_a_cliff_goes_on_and_leaves_a_step_of_its_height():
+    """The regime-A front reaches x = -1 at 10/3 with r- = 1 - v k theta_f 10/3; it goes on at once
+    with r- less k/5, and a step of h of height 1/5 climbs from -1 at v_u, carrying a jump k/5 of r."""
+    sim, events, snaps = engine("low", check=True)
+    t0 = F(10, 3)
+    assert (events[0].kind.value, events[0].time, events[0].x) == ("front_at_static_break", t0, -1)
+    r, h = snaps[F(4)]
+    xs = -1 + VU * (F(4) - t0)
+    assert h.left(xs) - h.right(xs) == F(1, 5), "the step of h, higher on its downhill side"
+    assert r.right(xs) - r.left(xs) == K / 5, "the jump of r the step carries"
+    front = -1 - V * (F(4) - t0)
+    r_minus = 1 - V * K * THETA * t0 - K / 5 - V * K * (THETA - 0) * (F(4) - t0)
+    assert r.right(front) == r_minus and r.left(front) == 0 and h(front) == F(1, 5)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+
+
+def test_an_overtopped_cliff_agrees_with_the_grid():
+    _, _, snaps = engine("low")
+    eh, er = grid_errors("low", snaps)
+    print(f"\ncliff overtopped: L1 h {eh}, r {er}")
+    assert_converges(eh, TOL["low"][0], "overtopped cliff: L1 of h summed over t = 3 .. 25", fall=FALL_HERE)
+    assert_converges(er, TOL["low"][1], "overtopped cliff: L1 of r summed over t = 3 .. 25", fall=FALL_HERE)
+
+
+# --- a step of h that reaches a tail ---------------------------------------------------------------
+
+def test_a_closed_cell_whose_pouring_stops_freezes_against_its_wall_keeping_the_step():
+    """The step reflected at t = 46/3 meets the regime-A tail (at -v from the wall since t = 9) at
+    601/39, x = -25/13; the tail goes on, reaches the wall at 47/3 and the cell freezes. The deposit
+    keeps the step, of height (1 + v/v_u) (r0 - k theta_f L) = 3/10, at x = -25/13."""
+    sim, events, snaps = engine("cell", check=True)
+    seen = [(e.kind.value, e.time, e.x) for e in events]
+    assert ("uphill_at_tail", F(601, 39), F(-25, 13)) in seen
+    assert seen[-1] == ("zone_frozen", F(47, 3), -2)
+    assert sim.zones() == [] and sim.next_event_time() is None
+    r, h = snaps[F(20)]
+    assert r.max() == 0
+    assert h.jumps == (F(-25, 13),)
+    assert h.left(F(-25, 13)) - h.right(F(-25, 13)) == (1 + V / VU) * (1 - K * THETA * 2) == F(3, 10)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass() == 9 * V
+
+
+def test_a_step_reaching_a_tail_agrees_with_the_grid():
+    _, _, snaps = engine("cell")
+    eh, er = grid_errors("cell", snaps)
+    print(f"\nstep meets tail: L1 h {eh}, r {er}")
+    assert_converges(eh, TOL["cell"][0], "step meets a tail: L1 of h summed over t = 12, 15.5, 20", fall=FALL_HERE)
+    assert_converges(er, TOL["cell"][1], "step meets a tail: L1 of r summed over t = 12, 15.5, 20", fall=FALL_HERE)
+
+
+# --- negative controls: a wrong variant of each law fails its comparison ---------------------------
+
+def _slow_rise(model, deficit):
+    return model.v_u * deficit / 2
+
+
+def _never_overtops(state, z, x, t, top):
+    return False
+
+
+def _ignore_step(self, state, t, x):
+    return None
+
+
+@pytest.mark.parametrize("name, target, wrong", [
+    ("tall", (laws, "height_rate"), _slow_rise),                      # the foot holds too long
+    ("low", (boundaries, "_overtops"), _never_overtops),              # a jump stopped in full
+    ("cell", (boundaries.Tail, "_meet_step"), _ignore_step),           # the step smoothed away
+])
+def test_a_wrong_law_at_a_rise_of_the_ground_fails_the_comparison(monkeypatch, name, target, wrong):
+    monkeypatch.setattr(*target, wrong)
+    _, _, snaps = engine(name)
+    eh, er = grid_errors(name, snaps)
+    print(f"\nwrong law, {name}: L1 h {eh}, r {er}")
+    tol_h, tol_r = TOL[name]
+    with pytest.raises(AssertionError):
+        assert_converges(eh, tol_h, "wrong law: L1 of h", fall=FALL_HERE)
+        assert_converges(er, tol_r, "wrong law: L1 of r", fall=FALL_HERE)
