@@ -19,11 +19,21 @@ import numbers as _abc
 import sys
 from decimal import Decimal
 from fractions import Fraction
+from typing import Any, Union
 
-__all__ = ["EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root", "unlimited_digits", "text"]
+__all__ = ["Number", "Value", "EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root", "unlimited_digits", "text"]
 
 EXACT = "exact"
 FLOAT = "float"
+
+Number = Union[int, float, Fraction, Decimal, _abc.Rational]
+"""A number a user passes in: an int, a Fraction (or any rational, such as ``gmpy2.mpq``), a
+Decimal, or a float. The run's model converts it (``ThickFlow.number``)."""
+
+Value = Any
+"""A number of a run, as the engine returns it: a Fraction (or ``gmpy2.mpq``) in an exact run,
+or a ``thickflow_events.surd.QuadraticSurd`` once a law needs a square root; a float in a float
+run. It is ``Any`` to a type checker, since these types share no common static type."""
 
 
 def kind_of(value, name: str) -> str:
