@@ -40,10 +40,14 @@ thickflow_events.errors.InvariantError: characteristics broken at t = 143/5, x =
 from __future__ import annotations
 
 import weakref
+from typing import TYPE_CHECKING
 
 from . import laws
 from .errors import InvariantError
 from .policy import CHECK_ALLOWANCE as ALLOWANCE
+
+if TYPE_CHECKING:
+    from .engine import Simulation
 
 __all__ = ["check_invariants", "check_state", "InvariantError", "INVARIANTS"]
 
@@ -52,7 +56,7 @@ INVARIANTS = ("mass balance", "r >= 0", "h >= initial pile", "h continuous", "st
               "zones", "characteristics", "edge laws", "event times")
 
 #: What the previous check of each run saw (for the invariants that compare two checks).
-_SEEN = weakref.WeakKeyDictionary()
+_SEEN: weakref.WeakKeyDictionary[Simulation, _Seen] = weakref.WeakKeyDictionary()
 
 
 class _Seen:
@@ -76,7 +80,7 @@ def _where_min(f):
     return at
 
 
-def check_invariants(sim) -> None:
+def check_invariants(sim: Simulation) -> None:
     """Check every invariant of ``sim`` now; raise ``InvariantError`` naming the first that fails.
 
     Callable after any event, or at any time between events; it changes nothing in the run's
@@ -87,9 +91,37 @@ def check_invariants(sim) -> None:
     run keeps its history (``history=True``: every boundary's path is known) or when at most one
     event happened since the previous check (as after each ``step()``, or with ``check=True``);
     otherwise it is checked only where it can be, left of the lowest place the zones can have
-    reached.
+    reached. The invariants are listed in the module's docstring and in ``INVARIANTS``.
 
-    Runtime complexity: O(n log n) in the number of breaks.
+    Parameters
+    ----------
+    sim : Simulation
+        The run to check, at its current time.
+
+    Returns
+    -------
+    None
+        Nothing, when every invariant holds.
+
+    Raises
+    ------
+    InvariantError
+        The first invariant that fails; ``err.invariant`` names it, ``err.time`` and ``err.x``
+        say when and where.
+
+    Notes
+    -----
+    Runtime complexity: O(n log n) in the number of breaks (O(n_paths) more with ``history=True``).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, history=True)
+    >>> for _ in range(4):
+    ...     _ = sim.step(); check_invariants(sim)
+    >>> sim.event_count, check_invariants(sim) is None
+    (4, True)
     """
     m = sim.model
     t = sim.time
@@ -273,6 +305,29 @@ def _same_ground(h, ref, left, reach, what, t, tol):
                                    f"but {what} was {b}", t, x)
 
 
-def check_state(sim) -> None:
-    """``check_invariants(sim)``: the checks ``Simulation(..., check=True)`` runs after every event."""
+def check_state(sim: Simulation) -> None:
+    """``check_invariants(sim)``: the checks ``Simulation(..., check=True)`` runs after every event.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run to check.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    InvariantError
+        As ``check_invariants``.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1, check=True)
+    >>> len(sim.run_events(5)), check_state(sim) is None
+    (5, True)
+    """
     check_invariants(sim)

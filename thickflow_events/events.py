@@ -16,6 +16,11 @@ __all__ = ["Event", "EventKind", "Regime", "Fired"]
 class EventKind(str, enum.Enum):
     """The kinds of event; their definition order is the tie rank at equal times.
 
+    A ``str`` enum: each kind equals its value (``EventKind.FRONT_A_TO_B == "front_A_to_B"``), and
+    ``str(kind)`` is the value. The values are the ``kind`` column of the command line's exports.
+
+    Examples
+    --------
     >>> EventKind.UPHILL_AT_WALL.rank < EventKind.DOWNHILL_AT_FRONT.rank < EventKind.FRONT_A_TO_B.rank
     True
     >>> str(EventKind("front_A_to_B"))
@@ -43,7 +48,13 @@ class EventKind(str, enum.Enum):
 
     @property
     def rank(self) -> int:
-        """Position in the fixed tie order (lower is processed first at equal times)."""
+        """Position in the fixed tie order (lower is processed first at equal times).
+
+        Examples
+        --------
+        >>> EventKind.ZONE_FROZEN.rank, EventKind.STEADY_STATE.rank == len(EventKind) - 1
+        (0, True)
+        """
         return _RANK[self]
 
     def __str__(self) -> str:
@@ -60,6 +71,8 @@ class Regime(str, enum.Enum):
     ``RETREAT``: a regime-B front whose zone dies from its lower end, climbing uphill. The values
     are the one-letter names ``'A'``, ``'B'`` and ``'R'``, and compare equal to them.
 
+    Examples
+    --------
     >>> Regime.RETREAT == "R", str(Regime.A)
     (True, 'A')
     """
@@ -74,12 +87,32 @@ class Regime(str, enum.Enum):
 
 @dataclass(frozen=True, slots=True)
 class Event:
-    """One processed event.
+    """One processed event (an immutable record; two events are equal when every field is).
 
-    ``index`` counts events from 1; ``time`` and ``x`` say when and where; ``kind`` is an
-    ``EventKind``; ``emitted`` is the slope a boundary emits from then on because of the event (an
-    uphill h_x for a front, a downhill R_x for the wall), or None; ``front_speed`` is the speed of
-    the lowest front afterwards (None when nothing rolls).
+    Parameters
+    ----------
+    index : int
+        The event's number in its run, counted from 1.
+    time, x : number
+        When and where it happened, in the run's number type.
+    kind : EventKind
+        What happened.
+    emitted : number or None, optional
+        The slope a boundary emits from then on because of the event (an uphill h_x for a front,
+        a downhill R_x for the wall), or None.
+    front_speed : number or None, optional
+        The speed of the lowest front afterwards (None when nothing rolls).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> ev = sim.step()
+    >>> ev.index, ev.kind is EventKind.FRONT_A_TO_B, ev.x, ev.front_speed
+    (1, True, Fraction(-13, 5), Fraction(-3, 23))
+    >>> Event(1, Fraction(2), Fraction(-1), EventKind.DETACHMENT).emitted is None
+    True
     """
 
     index: int
@@ -95,7 +128,23 @@ class Fired:
     """What an owner reports when it fires: the event's kind, place and emitted slope, the owners
     whose certificates it may have changed (``touched``), and those that no longer exist (``gone``).
 
-    ``kind`` None means the entry changed nothing (it is not an event).
+    ``kind`` None means the entry changed nothing (it is not an event). The engine turns a fired
+    entry into an ``Event``; users do not meet it.
+
+    Parameters
+    ----------
+    kind : EventKind or None
+        The kind of event, or None.
+    x, emitted : number or None, optional
+        Where it happened, and the slope emitted (as ``Event``).
+    touched, gone : iterable of owners, optional
+        The owners to reschedule, and those to drop from the queue.
+
+    Examples
+    --------
+    >>> f = Fired(EventKind.UPHILL_AT_WALL, x=0, touched=["wall"])
+    >>> f.kind.value, f.gone
+    ('uphill_at_wall', ())
     """
 
     kind: Any

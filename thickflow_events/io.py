@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import math
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from . import laws
 from .checks import check_state
@@ -27,6 +28,9 @@ from .family import Family
 from .model import ThickFlow
 from .piecewise import PiecewiseLinear
 from .static import StaticProfile
+
+if TYPE_CHECKING:
+    from .engine import Simulation
 
 __all__ = ["FORMAT", "VERSION", "to_json", "from_json"]
 
@@ -62,9 +66,35 @@ def _edge(b) -> dict:
     return out
 
 
-def to_json(sim) -> str:
-    """The independent state of ``sim`` as a JSON string (see the module docstring). Runtime complexity: O(n).
+def to_json(sim: Simulation) -> str:
+    """The independent state of ``sim`` as a JSON string (see the module docstring).
 
+    ``sim.to_json()`` calls it.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run to save, at its current time. It is not changed (on the fast path of the paper's
+        configuration, reading the queue hands the run back to the general path, which gives
+        exactly the same events).
+
+    Returns
+    -------
+    str
+        The checkpoint, a JSON object with ``format``, ``version``, the model, the scenario, the
+        ground, the zones and the scheduled events.
+
+    Raises
+    ------
+    ValueError
+        The run keeps its history (``history=True``), which a checkpoint does not save.
+
+    Notes
+    -----
+    Runtime complexity: O(n) in the number of breaks and zones.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
@@ -277,8 +307,48 @@ def _derive(sim, zones, field_of):
                 raise ValueError(f"checkpoint field {f}.{role}.trail: a front lays a trail only while it retreats")
 
 
-def from_json(cls, text: str):
-    """Rebuild a Simulation from ``to_json`` output; it continues with exactly the same events."""
+def from_json(cls: type[Simulation], text: str) -> Simulation:
+    """Rebuild a Simulation from ``to_json`` output; it continues with exactly the same events.
+
+    ``Simulation.from_json(text)`` calls it. Everything read is checked before the run resumes:
+    it never resumes a corrupt state.
+
+    Parameters
+    ----------
+    cls : type
+        ``Simulation`` (or a subclass), the class to build.
+    text : str
+        The checkpoint.
+
+    Returns
+    -------
+    Simulation
+        The run at the saved time, with the saved event count, options and scheduled events.
+
+    Raises
+    ------
+    ValueError
+        Not JSON, a wrong ``format`` or ``version``, a missing field, a value that is not a number
+        of the run's type, a state no law gives, a saved queue that is not what the state implies,
+        or a state that breaks an invariant (the message names the field).
+
+    Notes
+    -----
+    Runtime complexity: O(n log n) in the number of breaks (the invariants are checked).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> _ = sim.run_events(2)
+    >>> from_json(tfe.Simulation, sim.to_json()).event_count
+    2
+    >>> from_json(tfe.Simulation, '{"format": "other"}')
+    Traceback (most recent call last):
+    ...
+    ValueError: checkpoint field format must be 'thickflow_events.checkpoint' (got 'other')
+    """
     try:
         data = json.loads(text)
     except (TypeError, ValueError) as exc:

@@ -15,17 +15,51 @@ retreating fronts have laid but not yet written.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from . import laws
 from .piecewise import PiecewiseLinear
+
+if TYPE_CHECKING:
+    from .state import RunState
+    from .zone import Zone
 
 __all__ = ["build_profiles", "mass"]
 
 
-def zone_points(state, z, t):
+def zone_points(state: RunState, z: Zone, t: Any) -> list[tuple[Any, Any, Any, Any, Any]]:
     """Points (x, h_left, h_right, r_left, r_right) across the zone, from its lower to its upper edge.
 
     Breaks sitting exactly on an edge count on the side they are on, so a jump at the wall just
-    emitted shows as a jump there. Runtime complexity: O(n log n) in the zone's breaks.
+    emitted shows as a jump there.
+
+    Parameters
+    ----------
+    state : RunState
+        The run's state (``sim.state``).
+    z : Zone
+        One of its zones.
+    t : number
+        The time (the run's current time).
+
+    Returns
+    -------
+    list of (x, h_left, h_right, r_left, r_right)
+        The zone's edges and every break in it, in ascending x, with the left and right limits
+        of h and r there.
+
+    Notes
+    -----
+    Runtime complexity: O(n log n) in the zone's breaks.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), r0=1)
+    >>> _ = sim.run_until(2)
+    >>> [(x, hr, rr) for x, _, hr, _, rr in zone_points(sim.state, sim.state.zones[0], sim.time)]
+    [(Fraction(-3, 5), Fraction(0, 1), Fraction(10, 13)), (Fraction(0, 1), Fraction(3, 13), Fraction(1, 1))]
     """
     m = state.model
     up, down = z.up, z.down
@@ -51,11 +85,33 @@ def zone_points(state, z, t):
     return pts
 
 
-def static_between(state, a, b, below, above):
+def static_between(state: RunState, a: Any, b: Any, below: Any, above: Any) -> list[tuple[Any, Any, Any]]:
     """Static points ``(x, left, right)`` on [a, b] (a None: from far left), honouring pending trails.
 
-    ``below`` is the upper edge of the zone below (a tail lays its trail above itself) and
-    ``above`` the lower edge of the zone above (a retreating front lays its trail below itself).
+    Parameters
+    ----------
+    state : RunState
+        The run's state.
+    a, b : number
+        The interval; ``a`` None starts it at the far left.
+    below : boundary or None
+        The upper edge of the zone below (a tail lays its trail above itself), or None.
+    above : boundary or None
+        The lower edge of the zone above (a retreating front lays its trail below itself), or None.
+
+    Returns
+    -------
+    list of (x, left, right)
+        The ground's breakpoints inside the interval, the trails' ends and the interval's ends,
+        ascending, with the static height's left and right limits there.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), r0=1, pile=[(-4, 0), (-2, 1), (0, 1)])
+    >>> [(x, left) for x, left, _ in static_between(sim.state, None, F(0), None, None)]
+    [(Fraction(-4, 1), Fraction(0, 1)), (Fraction(-2, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(1, 1))]
     """
     g = state.ground
     ta = below.trail[0] if below is not None and below.trail is not None else None
@@ -74,8 +130,35 @@ def static_between(state, a, b, below, above):
     return [(x, value(x, "left"), value(x, "right")) for x in sorted(xs)]
 
 
-def build_profiles(state, t):
-    """``(r, h)`` at time t as exact PiecewiseLinear functions. Runtime complexity: O(n log n)."""
+def build_profiles(state: RunState, t: Any) -> tuple[PiecewiseLinear, PiecewiseLinear]:
+    """``(r, h)`` at time t as exact PiecewiseLinear functions (what ``sim.profiles()`` returns).
+
+    Parameters
+    ----------
+    state : RunState
+        The run's state.
+    t : number
+        The time: the run's current time (the state knows its zones only now).
+
+    Returns
+    -------
+    (PiecewiseLinear, PiecewiseLinear)
+        r and h on x <= 0, from the far boundary when there is one.
+
+    Notes
+    -----
+    Runtime complexity: O(n log n) in the number of breaks.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), r0=1)
+    >>> _ = sim.run_until(2)
+    >>> r, h = build_profiles(sim.state, sim.time)
+    >>> r.breakpoints, h(0)
+    ((Fraction(-3, 5), Fraction(0, 1)), Fraction(3, 13))
+    """
     zero = state.model.zero
     h_pts, r_pts = [], []
 
@@ -105,8 +188,37 @@ def build_profiles(state, t):
     return PiecewiseLinear(_dedupe(r_pts, same)), PiecewiseLinear(h_pts)
 
 
-def mass(state, r, h):
-    """Integral of r + h over the pile, measured above the far floor (exact in exact mode)."""
+def mass(state: RunState, r: PiecewiseLinear, h: PiecewiseLinear) -> Any:
+    """Integral of r + h over the pile, measured above the far floor (exact in exact mode).
+
+    With a far boundary the integral runs from it to the wall; on an endless floor, from the
+    leftmost breakpoint, above the initial pile's flat floor there.
+
+    Parameters
+    ----------
+    state : RunState
+        The run's state.
+    r, h : PiecewiseLinear
+        The profiles (``build_profiles``).
+
+    Returns
+    -------
+    number
+        The mass.
+
+    Notes
+    -----
+    Runtime complexity: O(n) in the profiles' breakpoints.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(F(3, 10), 1, F(1, 2)), r0=1, pile=[(-2, 1), (0, 1)])
+    >>> _ = sim.run_until(5)
+    >>> mass(sim.state, *sim.profiles())                 # v r0 t on the flat floor at h = 1
+    Fraction(3, 2)
+    """
     zero = state.model.zero
     total = r + h
     if state.far is not None:
