@@ -88,6 +88,49 @@ def record(sim: Simulation, *, until: Any = None, events: int | None = None, eve
     about d samples per decade of the event count. ``observer(sim, event)`` is also called at each
     sample if given.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The run; it is advanced.
+    until : number, optional
+        Run to this time (>= ``sim.time``); the end is sampled too, with event None.
+    events : int, optional
+        Run this many more events (fewer if nothing more is scheduled). Give exactly one of
+        ``until`` and ``events``.
+    every : int, optional
+        Sample after every ``every``-th event (default 1: each event).
+    per_decade : int, optional
+        Sample about this many times per decade of the event count instead (at counts 1, 2, ...
+        growing geometrically); ``every`` is then ignored.
+    observables : iterable of str, optional
+        Names from ``OBSERVABLES``: ``index``, ``time``, ``front``, ``h_wall``, ``slope_wall``,
+        ``slope_front``, ``mass``.
+    observer : callable, optional
+        ``observer(sim, event)``, called at each sample after the observables are taken.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        One array per observable, in order: int64 for ``index``; otherwise object arrays of exact
+        numbers in an exact run (None where undefined), float64 in a float run (NaN there).
+
+    Raises
+    ------
+    ValueError
+        Not exactly one of ``until`` and ``events``; ``every``, ``per_decade`` or ``events`` not a
+        whole number in range; an unknown observable; ``until`` before the current time.
+    TypeError
+        A float ``until`` in an exact run.
+    UnsupportedRegimeError
+        The run leaves the laws (from ``step``).
+
+    Notes
+    -----
+    Runtime complexity: the run's events, plus O(n) per sample for the profile observables.
+    Memory grows with the number of samples only.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
@@ -96,8 +139,6 @@ def record(sim: Simulation, *, until: Any = None, events: int | None = None, eve
     ([4, 8], [Fraction(169, 5), Fraction(338, 3)], [Fraction(13, 5), Fraction(26, 5)])
 
     ``to_frame(out)`` makes it a pandas DataFrame.
-
-    Runtime complexity: the run's events, plus O(n) per sample for the profile observables.
     """
     import numpy as np
     observables = tuple(observables)
@@ -172,8 +213,29 @@ def to_frame(data: Mapping[str, Any], *, fractions: str = "float") -> pandas.Dat
 
     ``fractions="float"`` (the default) gives float64 columns, exact Fractions converted and None as
     NaN; ``fractions="object"`` keeps the Fractions as Python objects (exact, slower). ``index`` and
-    ``n`` (event counts) are int64 either way.
+    ``n`` (event counts) are int64 either way. A column of other values (strings) is kept as is.
 
+    Parameters
+    ----------
+    data : mapping of str to sequence
+        Columns of equal length, such as ``record``'s output.
+    fractions : {"float", "object"}, optional
+        How to hold exact Fractions.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One column per entry of ``data``, in order.
+
+    Raises
+    ------
+    ValueError
+        ``fractions`` is neither ``"float"`` nor ``"object"``.
+    ImportError
+        pandas is not installed.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
@@ -216,6 +278,40 @@ def read_events(path: str, *, fractions: str = "float") -> pandas.DataFrame:
     Columns ``n`` (int64), ``kind`` (str), ``time``, ``x``, ``emitted``, ``front_speed``: float64
     by default, or exact ``Fraction`` objects with ``fractions="object"`` (an exact run's file holds
     them as ``p/q``; an empty cell or null is None). The format is read from the file's content.
+
+    Parameters
+    ----------
+    path : str
+        The file written by ``thickflow run --format csv -o ...`` (or ``--format json``).
+    fractions : {"float", "object"}, optional
+        How to hold the numbers.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per event, in the file's order.
+
+    Raises
+    ------
+    ValueError
+        ``fractions`` is neither ``"float"`` nor ``"object"``, or a cell is not a number.
+    ImportError
+        pandas is not installed.
+    OSError
+        The file cannot be read.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as fh:
+    ...     path = fh.name
+    ...     _ = fh.write("n,kind,time,x,emitted,front_speed\\n1,front_A_to_B,26/3,-13/5,23/52,-3/23\\n")
+    >>> df = read_events(path, fractions="object")
+    >>> df["n"].tolist(), df["kind"][0], df["time"][0], str(df["x"].dtype)
+    ([1], 'front_A_to_B', Fraction(26, 3), 'object')
+    >>> read_events(path)["time"].tolist()
+    [8.666666666666666]
+    >>> os.remove(path)
     """
     _check_fractions(fractions)
     _pandas()

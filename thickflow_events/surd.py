@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import Any, Callable
 
 from .errors import UnsupportedRegimeError
 
@@ -34,19 +35,60 @@ class QuadraticSurd:
 
     Arithmetic with rationals (int, Fraction, gmpy2.mpq) and with numbers of the same field is
     exact; with a float it gives a float. Build one through ``make``, which returns the plain
-    rational when b = 0.
+    rational when b = 0. Comparisons are exact; ``==`` with any rational or float is False (an
+    irrational number equals none), and ``hash`` is consistent with ``==``.
+
+    Parameters
+    ----------
+    a, b : rational
+        The rational and surd parts (Fraction or ``gmpy2.mpq``), b != 0.
+    d : rational
+        The radicand, > 0 and not the square of a rational (not checked: ``root`` builds it).
+
+    Raises
+    ------
+    UnsupportedRegimeError
+        On arithmetic or comparison with a number of another field (another ``d``): an exact run
+        holds one square root.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> x = QuadraticSurd(F(1, 2), F(3), F(5))
+    >>> str(x), round(float(x), 6), x > 7, -x < 0
+    ('1/2+3*sqrt(5)', 7.208204, True, True)
+    >>> x + QuadraticSurd(F(0), F(1), F(7))
+    Traceback (most recent call last):
+    ...
+    thickflow_events.errors.UnsupportedRegimeError: exact arithmetic (docs/model.md §3.6) does not cover this state: ...
     """
 
     __slots__ = ("a", "b", "d")
 
-    def __init__(self, a, b, d):
+    def __init__(self, a: Any, b: Any, d: Any) -> None:
         self.a, self.b, self.d = a, b, d
 
     @classmethod
-    def root(cls, value):
+    def root(cls, value: Any) -> QuadraticSurd:
         """``sqrt(value)`` for a rational ``value > 0`` that is not a square, written as ``b sqrt(d)``
-        with d an integer freed of its small square factors (``sqrt(769/10000) = sqrt(769)/100``).
+        with d an integer freed of its square factors below 1000 (``sqrt(769/10000) = sqrt(769)/100``).
 
+        Parameters
+        ----------
+        value : rational
+            A Fraction or ``gmpy2.mpq``, > 0, not a square (``numbers.square_root`` gives the
+            root of a square).
+
+        Returns
+        -------
+        QuadraticSurd
+            ``0 + b sqrt(d)``, its parts of the type of ``value``.
+
+        Examples
+        --------
+        >>> from fractions import Fraction
+        >>> QuadraticSurd.root(Fraction(8)) * QuadraticSurd.root(Fraction(8))
+        Fraction(8, 1)
         >>> from fractions import Fraction
         >>> QuadraticSurd.root(Fraction(769, 10000))
         QuadraticSurd('0', '1/100', '769')
@@ -61,8 +103,25 @@ class QuadraticSurd:
         return cls(0 * one, one * f / int(value.denominator), one * n)
 
     @classmethod
-    def make(cls, a, b, d):
-        """``a + b sqrt(d)``: the rational a itself when b is 0."""
+    def make(cls, a: Any, b: Any, d: Any) -> Any:
+        """``a + b sqrt(d)``: the rational a itself when b is 0.
+
+        Parameters
+        ----------
+        a, b, d : rational
+            The parts, as for ``QuadraticSurd``.
+
+        Returns
+        -------
+        QuadraticSurd or rational
+            The number; ``a`` itself when ``b == 0``.
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> QuadraticSurd.make(F(1), F(0), F(2)), QuadraticSurd.make(F(1), F(1), F(2))
+        (Fraction(1, 1), QuadraticSurd('1', '1', '2'))
+        """
         return a if b == 0 else cls(a, b, d)
 
     # --- coercion ------------------------------------------------------------------------------
@@ -84,7 +143,32 @@ class QuadraticSurd:
 
     # --- arithmetic ----------------------------------------------------------------------------
 
-    def __add__(self, other):
+    def __add__(self, other: Any) -> Any:
+        """``self + other`` (and ``other + self``): exact with a rational or a number of this field.
+
+        Parameters
+        ----------
+        other : int, rational, QuadraticSurd or float
+            The other term.
+
+        Returns
+        -------
+        QuadraticSurd, rational or float
+            The sum: a rational when the surd parts cancel, a float with a float; NotImplemented
+            for any other type.
+
+        Raises
+        ------
+        UnsupportedRegimeError
+            ``other`` lies in another field.
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> x = QuadraticSurd.root(F(2))
+        >>> x + 1, x + (-x), x + 0.5 == float(x) + 0.5
+        (QuadraticSurd('1', '1', '2'), Fraction(0, 1), True)
+        """
         p = self._parts(other)
         if p is NotImplemented:
             return p
@@ -94,7 +178,32 @@ class QuadraticSurd:
 
     __radd__ = __add__
 
-    def __sub__(self, other):
+    def __sub__(self, other: Any) -> Any:
+        """``self - other``: exact with a rational or a number of this field.
+
+        Parameters
+        ----------
+        other : int, rational, QuadraticSurd or float
+            The number to subtract.
+
+        Returns
+        -------
+        QuadraticSurd, rational or float
+            The difference: a rational when the surd parts cancel, a float with a float;
+            NotImplemented for any other type.
+
+        Raises
+        ------
+        UnsupportedRegimeError
+            ``other`` lies in another field.
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> x = QuadraticSurd.root(F(2))
+        >>> x - 1, x - x, 3 - x
+        (QuadraticSurd('-1', '1', '2'), Fraction(0, 1), QuadraticSurd('3', '-1', '2'))
+        """
         p = self._parts(other)
         if p is NotImplemented:
             return p
@@ -110,7 +219,32 @@ class QuadraticSurd:
             return other - float(self)
         return QuadraticSurd.make(p[0] - self.a, p[1] - self.b, self.d)
 
-    def __mul__(self, other):
+    def __mul__(self, other: Any) -> Any:
+        """``self * other`` (and ``other * self``): exact with a rational or a number of this field.
+
+        Parameters
+        ----------
+        other : int, rational, QuadraticSurd or float
+            The other factor.
+
+        Returns
+        -------
+        QuadraticSurd, rational or float
+            The product: a rational when its surd part vanishes, a float with a float;
+            NotImplemented for any other type.
+
+        Raises
+        ------
+        UnsupportedRegimeError
+            ``other`` lies in another field.
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> x = QuadraticSurd(F(1), F(1), F(2))
+        >>> x * x, x * (x - 2), F(1, 2) * x
+        (QuadraticSurd('3', '2', '2'), Fraction(1, 1), QuadraticSurd('1/2', '1/2', '2'))
+        """
         p = self._parts(other)
         if p is NotImplemented:
             return p
@@ -224,8 +358,36 @@ class QuadraticSurd:
         return f"{self.a}{sign}{abs(self.b)}*sqrt({self.d})"
 
     @classmethod
-    def parse(cls, text: str, rational):
-        """Read ``str(x)`` back ("a+b*sqrt(d)"), with a, b, d as ``rational``; ValueError otherwise."""
+    def parse(cls, text: str, rational: Callable[[str], Any]) -> Any:
+        """Read ``str(x)`` back (``"a+b*sqrt(d)"``), with a, b, d as ``rational``.
+
+        Parameters
+        ----------
+        text : str
+            The text, as ``str`` writes it.
+        rational : type
+            The rational type of the parts (``Fraction`` or ``gmpy2.mpq``), built from text.
+
+        Returns
+        -------
+        QuadraticSurd or rational
+            The number (``make``: the rational a when b is 0).
+
+        Raises
+        ------
+        ValueError
+            The text is not of the form ``a+b*sqrt(d)`` (or a part is not a rational).
+
+        Examples
+        --------
+        >>> from fractions import Fraction
+        >>> QuadraticSurd.parse("1/2-3*sqrt(5)", Fraction)
+        QuadraticSurd('1/2', '-3', '5')
+        >>> QuadraticSurd.parse("7", Fraction)
+        Traceback (most recent call last):
+        ...
+        ValueError: not a number of the form a+b*sqrt(d): '7'
+        """
         m = _TEXT.match(text)
         if m is None:
             raise ValueError(f"not a number of the form a+b*sqrt(d): {text!r}")

@@ -58,48 +58,210 @@ _STALL_KINDS = (EventKind.FRONT_A_TO_B, EventKind.DOWNHILL_AT_FRONT)
 # --- observables: top-level functions of (sim, stalls), so that they pickle -------------------------
 
 def time(sim: Simulation, stalls: list[Event]) -> Any:
-    """t_{2N-1}: the time of the Nth stall."""
+    """t_{2N-1}: the time of the Nth stall.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number
+        The time.
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [time], stall=2)["time"]
+    Fraction(143, 5)
+    """
     return stalls[-1].time
 
 
 def front(sim: Simulation, stalls: list[Event]) -> Any:
-    """x_N: the front's position at the Nth stall."""
+    """x_N: the front's position at the Nth stall.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number
+        The place.
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [front], stall=2)["front"]
+    Fraction(-26, 5)
+    """
     return stalls[-1].x
 
 
 def layer_width(sim: Simulation, stalls: list[Event]) -> Any:
-    """lambda as measured: x_{N-1} - x_N, the spacing of the last two stalls (x_0 = 0, the wall)."""
+    """lambda as measured: x_{N-1} - x_N, the spacing of the last two stalls (x_0 = 0, the wall).
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number
+        The measured spacing.
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [layer_width], stall=2)["layer_width"]
+    Fraction(13, 5)
+    """
     before = stalls[-2].x if len(stalls) > 1 else sim.model.zero
     return before - stalls[-1].x
 
 
 def wall_slope(sim: Simulation, stalls: list[Event]) -> Any:
-    """The slope of h at the wall (from the left) at the Nth stall: eq. (12) with m = N."""
+    """The slope of h at the wall (from the left) at the Nth stall: eq. (12) with m = N.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number
+        The slope h_x(0-).
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [wall_slope], stall=2)["wall_slope"]
+    Fraction(23, 52)
+    """
     return sim.profiles()[1].slope(sim.model.zero, side="left")
 
 
 def emitted_slope(sim: Simulation, stalls: list[Event]) -> Any:
-    """The slope of h the front emits from the Nth stall on: eq. (12) with m = N + 1."""
+    """The slope of h the front emits from the Nth stall on: eq. (12) with m = N + 1.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number or None
+        The emitted slope (``Event.emitted`` of the stall).
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [emitted_slope], stall=2)["emitted_slope"]
+    Fraction(6, 13)
+    """
     return stalls[-1].emitted
 
 
 def wall_height(sim: Simulation, stalls: list[Event]) -> Any:
-    """h(0) at the Nth stall."""
+    """h(0) at the Nth stall.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number
+        The height.
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [wall_height], stall=2)["wall_height"]
+    Fraction(23, 10)
+    """
     return sim.h(sim.model.zero)
 
 
 def front_speed(sim: Simulation, stalls: list[Event]) -> Any:
-    """The front's speed after the Nth stall: -v v_u / V_N (eq. 6)."""
+    """The front's speed after the Nth stall: -v v_u / V_N (eq. 6).
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number or None
+        The speed (``Event.front_speed`` of the stall).
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [front_speed], stall=2)["front_speed"]
+    Fraction(-1, 12)
+    """
     return stalls[-1].front_speed
 
 
 def mass(sim: Simulation, stalls: list[Event]) -> Any:
-    """The pile's mass (integral of r + h) at the Nth stall: v r0 t_{2N-1}."""
+    """The pile's mass (integral of r + h) at the Nth stall: v r0 t_{2N-1}.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    number
+        The mass.
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [mass], stall=2)["mass"]
+    Fraction(429, 50)
+    """
     return sim.mass()
 
 
 def events(sim: Simulation, stalls: list[Event]) -> Any:
-    """The number of events processed up to the Nth stall (2N - 1 in the paper's problem)."""
+    """The number of events processed up to the Nth stall (2N - 1 in the paper's problem).
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, stopped at its Nth stall.
+    stalls : list of Event
+        Its N stall events, in order.
+
+    Returns
+    -------
+    int
+        The event count.
+
+    Examples
+    --------
+    >>> measure({"r0": 1}, [events], stall=2)["events"]
+    3
+    """
     return sim.event_count
 
 
@@ -128,6 +290,25 @@ def grid_points(grid: Mapping[str, Any] | Iterable[Mapping[str, Any]]) -> list[d
     number stands for a list of one), or an iterable of dicts (taken as given, in order). Names
     are those of ``PARAMETERS`` and ``stall``.
 
+    Parameters
+    ----------
+    grid : mapping or iterable of mappings
+        ``{name: values}`` for a Cartesian product, or a list of points.
+
+    Returns
+    -------
+    list of dict
+        One dict per point, values as given (not yet converted).
+
+    Raises
+    ------
+    ValueError
+        An unknown parameter name, or an empty list of values.
+    TypeError
+        A point of a list that is not a mapping.
+
+    Examples
+    --------
     >>> grid_points({"v": [1, 2], "r0": [3, 4]})
     [{'v': 1, 'r0': 3}, {'v': 1, 'r0': 4}, {'v': 2, 'r0': 3}, {'v': 2, 'r0': 4}]
     >>> grid_points([{"v": 1}, {"theta_f": 2}])
@@ -209,8 +390,39 @@ def measure(point: Mapping[str, Any], observables: Any = DEFAULT_OBSERVABLES, st
     ``f(sim, stalls)`` (their ``__name__`` is the column). In an exact run every value is a
     Fraction. A top-level function, so it pickles: this is the work item of ``sweep``.
 
+    Parameters
+    ----------
+    point : mapping
+        Parameter values by name (``PARAMETERS``, and ``stall``).
+    observables : str, function, or a list or dict of them, optional
+        What to measure (default ``DEFAULT_OBSERVABLES``); a dict names the columns.
+    stall : int, optional
+        N, the stall at which to measure (default 10).
+    exact : bool or None, optional
+        Passed to ``ThickFlow``.
+
+    Returns
+    -------
+    dict
+        ``v``, ``v_u``, ``theta_f``, ``r0`` (in the run's number type) and ``stall``, then one
+        entry per observable, in order.
+
+    Raises
+    ------
+    ValueError
+        A bad parameter value, an unknown observable or column clash, or a run that stops
+        before stall N.
+    TypeError
+        A parameter of the wrong type, or an observable that is neither a name nor a function.
+    UnsupportedRegimeError
+        The run leaves the laws before stall N.
+
+    Notes
+    -----
     Runtime complexity: O(N log n) for the events up to the Nth stall.
 
+    Examples
+    --------
     >>> row = measure({"r0": 1}, observables=["front", "layer_width", "events"], stall=2)
     >>> row["front"], row["layer_width"], row["events"]
     (Fraction(-26, 5), Fraction(13, 5), 3)
@@ -268,6 +480,44 @@ def sweep(grid: Mapping[str, Any] | Iterable[Mapping[str, Any]], observables: An
     ``grid_points(grid)``, whatever the executor; each holds the point's parameters in the run's
     number type, ``stall``, then the observables in order (exact ``Fraction``s in an exact run).
 
+    Parameters
+    ----------
+    grid : mapping or iterable of mappings
+        The parameter points (see ``grid_points``).
+    observables : str, function, or a list or dict of them, optional
+        What to measure at each point (default ``DEFAULT_OBSERVABLES``).
+    stall : int, optional
+        N (default 10).
+    executor : concurrent.futures.Executor, optional
+        Where the points run; None: serially, here.
+    exact : bool or None, optional
+        Passed to ``ThickFlow``.
+    on_error : {"raise", "record"}, optional
+        What an ``UnsupportedRegimeError`` of a point does.
+
+    Returns
+    -------
+    list of dict
+        One row per point, in the order of ``grid_points(grid)`` (see ``measure``), with an
+        ``error`` column for the failed points when ``on_error="record"``.
+
+    Raises
+    ------
+    ValueError
+        A bad point, observable, ``stall`` or ``on_error`` (before any work is submitted); a run
+        that stops before its stall.
+    TypeError
+        A value of the wrong type.
+    UnsupportedRegimeError
+        With ``on_error="raise"``, a point whose run leaves the laws (the message names the point).
+
+    Notes
+    -----
+    Runtime complexity: the sum over the points of ``measure``'s, divided among the executor's
+    workers.
+
+    Examples
+    --------
     >>> from concurrent.futures import ThreadPoolExecutor
     >>> grid = {"v": [Fraction(1, 10), Fraction(1, 2)], "r0": [1, 2]}
     >>> with ThreadPoolExecutor(max_workers=2) as pool:
@@ -324,8 +574,22 @@ def write_csv(rows: Iterable[Mapping[str, Any]], fh: TextIO) -> None:
     """Write sweep rows as CSV to the text file ``fh``: a header, then one line per row.
 
     Exact values are written as ``p/q`` strings (``13/5``; integers as ``2``), floats with
-    ``repr``; the columns are the union of the rows' keys, in first-seen order.
+    ``repr``; the columns are the union of the rows' keys, in first-seen order (a row without a
+    column gets an empty cell; so does None).
 
+    Parameters
+    ----------
+    rows : iterable of mappings
+        The rows, as ``sweep`` returns them (it is read twice: pass a list).
+    fh : text file
+        Where to write (opened with ``newline=""`` for a file).
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
     >>> import io
     >>> out = io.StringIO()
     >>> write_csv(sweep({"r0": [1, 2]}, ["layer_width"], stall=1), out)
