@@ -47,7 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any, Iterable
 
 try:
     from hypothesis import strategies as st
@@ -61,6 +61,10 @@ from ._hypothesis import _hypothesis_setup_hook
 from .checks import InvariantError, check_invariants
 from .far import ClosedWall, OpenEdge
 from .model import ThickFlow
+from .numbers import Number
+
+if TYPE_CHECKING:
+    from .engine import Simulation
 
 __all__ = ["models", "piles", "inflows", "far_boundaries", "scenarios", "Scenario",
            "check_invariants", "InvariantError"]
@@ -110,12 +114,35 @@ def _model_params(ratio=None):
         lambda p: (_number(p[1] * p[0]), _number(p[0]), _number(p[2])))
 
 
-def models(exact=True, backend=None, ratio=None):
+def models(exact: bool = True, backend: str | None = None,
+           ratio: Number | st.SearchStrategy[Any] | None = None) -> st.SearchStrategy[ThickFlow]:
     """``ThickFlow`` models with rational parameters of small denominators.
 
-    ``exact=False`` gives float models (the same rationals, as floats); ``backend`` is passed to
-    ``ThickFlow`` (``"gmpy2"`` needs the ``fast`` extra). ``ratio`` fixes v / v_u (a number), or
-    draws it from a strategy; by default it lies in [1/20, 5].
+    v_u lies in [1/4, 4] and theta_f in [1/10, 3]; each shrinks to 1.
+
+    Parameters
+    ----------
+    exact : bool, optional
+        True (the default) for exact models; False for float models (the same rationals, as
+        floats).
+    backend : {"fractions", "gmpy2"} or None, optional
+        Passed to ``ThickFlow`` (``"gmpy2"`` needs the ``fast`` extra).
+    ratio : number or strategy, optional
+        Fixes v / v_u, or draws it from a strategy; by default it lies in [1/20, 5].
+
+    Returns
+    -------
+    hypothesis.strategies.SearchStrategy
+        A strategy of ``ThickFlow``.
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> @settings(max_examples=10, database=None)
+    ... @given(models(ratio=Fraction(3, 10)))
+    ... def test_ratio(m):
+    ...     assert m.exact and m.v / m.v_u == Fraction(3, 10) and 0 < m.theta_f <= 3
+    >>> test_ratio()
     """
     kw = {} if backend is None else {"backend": backend}
     return _model_params(ratio).map(lambda p: ThickFlow(*p, exact=exact, **kw))
@@ -138,7 +165,8 @@ def _slope_fraction(edge_cases):
     return st.one_of(plain, st.just(F(1)), near)
 
 
-def piles(model, *, max_pieces=4, edge_cases=False, scale=1):
+def piles(model: ThickFlow, *, max_pieces: int = 4, edge_cases: bool = False,
+          scale: Number = 1) -> st.SearchStrategy[list[tuple[Any, Any]]]:
     """Initial static piles ``[(x0, h0), ..., (0, hN)]`` for ``model``.
 
     A pile is up to ``max_pieces`` straight pieces, laid from the wall leftwards; each is between
@@ -147,6 +175,34 @@ def piles(model, *, max_pieces=4, edge_cases=False, scale=1):
     exactly critical or within 1e-6 of it, and pieces as short as 1/1000 of a layer width. The
     heights are shifted so that the lowest point is a drawn height >= 0. Shrinks to the empty flat
     floor ``[(0, 0)]``, then to fewer and flatter pieces.
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The model whose theta_f and layer width scale the pile.
+    max_pieces : int, optional
+        At most this many straight pieces (default 4).
+    edge_cases : bool, optional
+        Also draw critical and near-critical slopes and tiny pieces.
+    scale : number, optional
+        The inflow whose layer width sets the pieces' lengths (default 1).
+
+    Returns
+    -------
+    hypothesis.strategies.SearchStrategy
+        A strategy of lists of ``(x, h)`` pairs (ints where whole, else Fractions), ending at x = 0.
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> @settings(max_examples=10, database=None)
+    ... @given(piles(m, max_pieces=2))
+    ... def test_piles(pile):
+    ...     assert pile[-1][0] == 0 and len(pile) <= 3 and min(h for _, h in pile) >= 0
+    ...     slopes = [(b[1] - a[1]) / (b[0] - a[0]) for a, b in zip(pile, pile[1:])]
+    ...     assert all(s < m.theta_f for s in slopes)
+    >>> test_piles()
     """
     exact = _exact_model(model)
     lam = F(laws.layer_width(exact, F(scale)))
@@ -182,7 +238,8 @@ def _exact_model(model):
 
 # --- inflows -------------------------------------------------------------------------------------
 
-def inflows(model, *, max_pieces=4, edge_cases=False, stops=True):
+def inflows(model: ThickFlow, *, max_pieces: int = 4, edge_cases: bool = False,
+            stops: bool = True) -> st.SearchStrategy[list[tuple[Any, Any]]]:
     """Inflow schedules ``[(0, q0), (t1, q1), ...]`` for ``model``.
 
     Up to ``max_pieces`` moves after the start, each after a gap of 1/10 to 3 times the first
@@ -191,6 +248,33 @@ def inflows(model, *, max_pieces=4, edge_cases=False, stops=True):
     lie in [1/4, 3]. Pouring never ramps up from 0 (the laws do not cover that; see
     ``scenarios``). With ``edge_cases=True`` the gaps may be as short as 1/1000 of that time, so
     stops, restarts and jumps come close together. Shrinks to ``[(0, 1)]``, a constant inflow.
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The model whose first event time scales the gaps.
+    max_pieces : int, optional
+        At most this many moves after the start (default 4).
+    edge_cases : bool, optional
+        Also draw very short gaps.
+    stops : bool, optional
+        Allow the pouring to stop (default True).
+
+    Returns
+    -------
+    hypothesis.strategies.SearchStrategy
+        A strategy of lists of ``(t, q)`` pairs starting at ``(0, q0)`` with q0 > 0.
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> @settings(max_examples=10, database=None)
+    ... @given(inflows(m, stops=False))
+    ... def test_inflows(flow):
+    ...     assert flow[0][0] == 0 and all(Fraction(1, 4) <= q <= 3 for _, q in flow)
+    ...     assert all(a[0] <= b[0] for a, b in zip(flow, flow[1:]))
+    >>> test_inflows()
     """
     tau = F(laws.first_event_time(_exact_model(model), 1))
     gaps = _rationals(F(1, 10), 3, pivot=1, den=10)
@@ -231,12 +315,40 @@ def inflows(model, *, max_pieces=4, edge_cases=False, stops=True):
 
 # --- far boundaries ------------------------------------------------------------------------------
 
-def far_boundaries(model, pile=None, *, kinds=("edge", "closed"), edge_cases=False):
+def far_boundaries(model: ThickFlow, pile: list[tuple[Any, Any]] | None = None, *,
+                   kinds: Iterable[str] = ("edge", "closed"),
+                   edge_cases: bool = False) -> st.SearchStrategy[OpenEdge | ClosedWall]:
     """``OpenEdge(at=...)`` or ``ClosedWall(at=...)`` at or left of the foot of ``pile``.
 
     The distance from the foot (or from the wall, with no pile) is 1/2 to 6 layer widths of r0 = 1;
     with ``edge_cases=True`` also exactly at the foot (when the pile has one) or a hair (1/1000 of a
     layer width) left of it.
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The model whose layer width scales the distance.
+    pile : list of (x, h), optional
+        The pile, whose first point is its foot; None for the empty floor.
+    kinds : iterable of {"edge", "closed"}, optional
+        Which boundaries to draw (default both).
+    edge_cases : bool, optional
+        Also draw a boundary exactly at the foot, or a hair left of it.
+
+    Returns
+    -------
+    hypothesis.strategies.SearchStrategy
+        A strategy of ``OpenEdge`` and ``ClosedWall``.
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))       # layer width 13/5
+    >>> @settings(max_examples=10, database=None)
+    ... @given(far_boundaries(m, [(-4, 0), (0, 1)], kinds=["closed"]))
+    ... def test_far(far):
+    ...     assert isinstance(far, ClosedWall) and -4 - 6 * Fraction(13, 5) <= far.at <= -4 - Fraction(13, 10)
+    >>> test_far()
     """
     lam = F(laws.layer_width(_exact_model(model), 1))
     foot = F(pile[0][0]) if pile else F(0)
@@ -276,6 +388,32 @@ class Scenario:
     problem's extent (a layer width, the pile, the far boundary). The repr is a
     call that rebuilds the scenario, given ``Fraction``, ``OpenEdge`` and ``ClosedWall``.
     Every number is an exact rational; ``exact=False`` turns them into floats on the way in.
+
+    Parameters
+    ----------
+    v, v_u, theta_f : int or Fraction
+        The model's parameters.
+    inflow : tuple of (t, q)
+        The inflow schedule; a single point ``((0, r0),)`` is a constant inflow.
+    pile : tuple of (x, h), optional
+        The initial pile, or None for the empty floor.
+    far : OpenEdge, ClosedWall or None, optional
+        The far boundary.
+    horizon : number, optional
+        A time by which the problem's events have happened (``scenarios`` sets it).
+    exact : bool, optional
+        False for a float model (default True).
+    backend : str, optional
+        The exact backend, passed to ``ThickFlow``.
+
+    Examples
+    --------
+    >>> s = Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),),
+    ...              far=ClosedWall(at=-3), horizon=30)
+    >>> s
+    Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),), far=ClosedWall(at=-3), horizon=30)
+    >>> eval(repr(s)) == s, s.simulation().cell_period
+    (True, Fraction(13, 1))
     """
 
     v: Any
@@ -290,13 +428,28 @@ class Scenario:
 
     @property
     def model(self) -> ThickFlow:
-        """The ``ThickFlow`` of this scenario."""
+        """The ``ThickFlow`` of this scenario (a new one at each call).
+
+        Examples
+        --------
+        >>> s = Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),))
+        >>> s.model.k, s.floated().model.exact
+        (Fraction(10, 13), False)
+        """
         kw = {} if self.backend is None else {"backend": self.backend}
         return ThickFlow(self.v, self.v_u, self.theta_f, exact=self.exact, **kw)
 
     @property
-    def kwargs(self) -> dict:
-        """The keyword arguments of ``Simulation(model, **kwargs)``."""
+    def kwargs(self) -> dict[str, Any]:
+        """The keyword arguments of ``Simulation(model, **kwargs)``.
+
+        ``r0`` for a one-point inflow, ``inflow`` otherwise; ``pile`` and ``far`` when given.
+
+        Examples
+        --------
+        >>> Scenario(v=1, v_u=1, theta_f=1, inflow=((0, 1), (2, 0)), pile=((-1, 0), (0, 0))).kwargs
+        {'inflow': [(0, 1), (2, 0)], 'pile': [(-1, 0), (0, 0)]}
+        """
         kw = {}
         if len(self.inflow) == 1:
             kw["r0"] = self.inflow[0][1]
@@ -308,13 +461,43 @@ class Scenario:
             kw["far"] = self.far
         return kw
 
-    def simulation(self, **options):
-        """A fresh ``Simulation`` of this scenario (``options``: ``check``, ``history``, ``fast``)."""
+    def simulation(self, **options: bool) -> Simulation:
+        """A fresh ``Simulation`` of this scenario.
+
+        Parameters
+        ----------
+        **options : bool
+            ``check``, ``history`` and ``fast``, passed to ``Simulation``.
+
+        Returns
+        -------
+        Simulation
+            A new run at t = 0.
+
+        Examples
+        --------
+        >>> s = Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),), horizon=30)
+        >>> sim = s.simulation(history=True)
+        >>> len(sim.run_until(s.horizon)), len(sim.history)
+        (3, 3)
+        """
         from .engine import Simulation
         return Simulation(self.model, **self.kwargs, **options)
 
-    def floated(self) -> "Scenario":
-        """The same scenario in float mode."""
+    def floated(self) -> Scenario:
+        """The same scenario in float mode.
+
+        Returns
+        -------
+        Scenario
+            A copy with ``exact=False``.
+
+        Examples
+        --------
+        >>> s = Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),)).floated()
+        >>> s.exact, round(s.simulation().run_events(1)[0].time, 9)
+        (False, 8.666666667)
+        """
         return _replace(self, exact=False)
 
     def __repr__(self):
@@ -348,8 +531,10 @@ def _horizon(model, inflow, pile, far):
     return _number(t_last + 2 * crossing)
 
 
-def scenarios(exact=True, *, backend=None, ratio=None, max_pieces=3, max_pile_pieces=3, pile=True,
-              far=True, edge_cases=False):
+def scenarios(exact: bool = True, *, backend: str | None = None,
+              ratio: Number | st.SearchStrategy[Any] | None = None, max_pieces: int = 3,
+              max_pile_pieces: int = 3, pile: bool = True, far: bool = True,
+              edge_cases: bool = False) -> st.SearchStrategy[Scenario]:
     """Whole problems as ``Scenario`` values.
 
     What a drawn scenario is, by default: a model from ``models(ratio=ratio)``, an inflow from
@@ -371,6 +556,36 @@ def scenarios(exact=True, *, backend=None, ratio=None, max_pieces=3, max_pile_pi
     ``edge_cases=True`` adds near-critical and critical slopes, tiny pieces, stops and restarts
     close together, and far boundaries at the pile's foot or a hair from it: those are the draws
     most likely to find a bug, and to raise ``UnsupportedRegimeError``.
+
+    Parameters
+    ----------
+    exact : bool, optional
+        False for float scenarios (the same rationals, turned into floats).
+    backend : str, optional
+        The exact backend of the scenarios' models.
+    ratio : number or strategy, optional
+        v / v_u, as for ``models``.
+    max_pieces, max_pile_pieces : int, optional
+        Bounds on the inflow's moves and the pile's pieces (default 3 each).
+    pile, far : bool, optional
+        Whether to draw piles and far boundaries at all (default True).
+    edge_cases : bool, optional
+        Draw the edge cases too.
+
+    Returns
+    -------
+    hypothesis.strategies.SearchStrategy
+        A strategy of ``Scenario``.
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> @settings(max_examples=10, database=None)
+    ... @given(scenarios(pile=False, far=False))
+    ... def test_plain(s):
+    ...     assert s.pile is None and s.far is None and s.horizon > s.inflow[-1][0]
+    ...     assert s.simulation().inflow_mass(0) == 0
+    >>> test_plain()
     """
 
     @st.composite
