@@ -118,12 +118,17 @@ def polyline(f, a, b):
     f : PiecewiseLinear
         The function.
     a, b : number
-        The interval, ``a <= b``.
+        The interval, ``a < b``.
 
     Returns
     -------
     tuple of list
         ``(xs, ys)``, exact for an exact function.
+
+    Raises
+    ------
+    ValueError
+        ``a >= b``.
 
     Notes
     -----
@@ -392,6 +397,11 @@ def stage_times(model, r0, period=1) -> list:
     list
         The five times, exact for an exact model.
 
+    Raises
+    ------
+    ValueError
+        ``period`` is not a whole number >= 1, or the run has fewer than ``2 period + 1`` events.
+
     Examples
     --------
     >>> from fractions import Fraction
@@ -451,6 +461,11 @@ def slope_runs(model, r0, periods=6) -> tuple:
     tuple of list
         ``(runs, two)``: the runs ``(slope, t_start, t_end)``, and the intervals
         ``(t_start, t_end)`` where h has two slopes (t_{2m-1} < t < t_{2m} in the paper's problem).
+
+    Raises
+    ------
+    ValueError
+        ``periods`` is not a whole number >= 1.
 
     Examples
     --------
