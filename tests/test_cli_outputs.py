@@ -311,12 +311,16 @@ def test_the_package_is_typed():
 
 
 def test_mypy_passes_on_the_typed_modules():
-    """mypy (configured in pyproject.toml) finds no error in the fully typed modules."""
+    """mypy (configured in pyproject.toml) finds no error in the files it checks: the command line
+    and the modules of the public API (``tests/test_typing.py`` checks that the list holds them)."""
     pytest.importorskip("mypy")
     root = os.path.join(os.path.dirname(__file__), "..")
+    with open(os.path.join(root, "pyproject.toml"), encoding="utf-8") as fh:
+        block = fh.read().split("[tool.mypy]", 1)[1]
+    files = block.split("files = [", 1)[1].split("]", 1)[0].count(".py")
     proc = subprocess.run([sys.executable, "-m", "mypy"], capture_output=True, text=True, cwd=root)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "Success: no issues found in 4 source files" in proc.stdout
+    assert f"Success: no issues found in {files} source files" in proc.stdout
 
 
 def test_repr_shows_time_zones_front_and_events():

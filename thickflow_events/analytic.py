@@ -57,6 +57,9 @@ from __future__ import annotations
 import math
 import numbers
 from fractions import Fraction
+from typing import Any
+
+from .numbers import Number, Value
 
 __all__ = ["PouringSolution", "SLIPS_IN_THE_PAPER", "FURTHER_SLIPS_IN_THE_PAPER"]
 
@@ -193,7 +196,19 @@ class PouringSolution:
 
     __slots__ = ("v", "v_u", "theta_f", "r0", "k", "exact", "_zero", "_lam", "_tau", "_A")
 
-    def __init__(self, v, v_u, theta_f, r0):
+    # the slots, for a type checker (``__init__`` sets them through ``object.__setattr__``)
+    v: Value
+    v_u: Value
+    theta_f: Value
+    r0: Value
+    k: Value
+    exact: bool
+    _zero: Value
+    _lam: Value
+    _tau: Value
+    _A: Value
+
+    def __init__(self, v: Number, v_u: Number, theta_f: Number, r0: Number) -> None:
         raw = (("v", v), ("v_u", v_u), ("theta_f", theta_f), ("r0", r0))
         exact = True
         for name, value in raw:
@@ -203,7 +218,7 @@ class PouringSolution:
                 if not math.isfinite(value):
                     raise ValueError(f"{name} must be a positive finite number, got {value!r}")
                 exact = False
-            if not value > 0:
+            if not value > 0:                               # type: ignore[operator]  # numbers.Rational
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
         conv = (lambda a: Fraction(int(a)) if isinstance(a, numbers.Integral) else Fraction(a)) \
             if exact else float
@@ -232,7 +247,7 @@ class PouringSolution:
         return hash((self.v, self.v_u, self.theta_f, self.r0, self.exact))
 
     @classmethod
-    def from_model(cls, model, r0):
+    def from_model(cls, model: Any, r0: Number) -> PouringSolution:
         """Build from any object with attributes ``v``, ``v_u`` and ``theta_f`` (duck-typed).
 
         Parameters
@@ -269,7 +284,7 @@ class PouringSolution:
     # ------------------------------------------------------------------ scales
 
     @property
-    def layer_width(self):
+    def layer_width(self) -> Value:
         """The layer width ``lambda = (v + v_u) r0 / (v_u theta_f)``: the spacing of the stall positions (eq. 8).
 
         Examples
@@ -280,7 +295,7 @@ class PouringSolution:
         return self._lam
 
     @property
-    def time_scale(self):
+    def time_scale(self) -> Value:
         """The time scale ``tau = (v + v_u)^2 r0 / (v v_u^2 theta_f)``, equal to t_2 (eq. 7).
 
         Examples
@@ -291,7 +306,7 @@ class PouringSolution:
         """
         return self._tau
 
-    def V(self, m):
+    def V(self, m: int) -> Value:
         """The paper's script V of eq. (6): ``V_m = m v + (m + 1) v_u``.
 
         Parameters
@@ -333,7 +348,7 @@ class PouringSolution:
         """t_{2m} = (m(m+1)/2) tau (eq. 7); 0 at m = 0."""
         return (m * (m + 1) // 2) * self._tau
 
-    def event_time(self, n):
+    def event_time(self, n: int) -> Value:
         """The event time t_n of eq. (7).
 
         ``t_{2m-1} = (m/2)(v+v_u)((m-1) v + (m+1) v_u) r0 / (v v_u^2 theta_f)`` (a downhill break reaches
@@ -370,7 +385,7 @@ class PouringSolution:
             return self._t_odd((n + 1) // 2)
         return self._t_even(n // 2)
 
-    def event_x(self, n):
+    def event_x(self, n: int) -> Value:
         """Where event n happens.
 
         Parameters
@@ -399,7 +414,7 @@ class PouringSolution:
             return -((n + 1) // 2) * self._lam
         return self._zero
 
-    def segment_index(self, t):
+    def segment_index(self, t: Value) -> int:
         """The front's segment of eq. (6) at time t: the m >= 0 with t_{2m-1} <= t < t_{2m+1}.
 
         Parameters
@@ -441,7 +456,7 @@ class PouringSolution:
 
     # ------------------------------------------------------------------ the front
 
-    def front_on_segment(self, m, t):
+    def front_on_segment(self, m: int, t: Value) -> Value:
         """Segment m of eq. (6), without a range check.
 
         ``x = -(m(m+1)/2)(v+v_u)^2 r0 / (v_u V_m theta_f) - v v_u t / V_m``, valid for
@@ -476,7 +491,7 @@ class PouringSolution:
         return (-(m * (m + 1) // 2) * (self.v + self.v_u) ** 2 * self.r0
                 / (self.v_u * Vm * self.theta_f) - self.v * self.v_u * t / Vm)
 
-    def front(self, t):
+    def front(self, t: Value) -> Value:
         """The place of the front at time t (eq. 6 on its segment; ``x = -v t`` on [0, t_1), eq. 3).
 
         Parameters
@@ -507,7 +522,7 @@ class PouringSolution:
         """
         return self.front_on_segment(self.segment_index(t), t)
 
-    def front_speed(self, t):
+    def front_speed(self, t: Value) -> Value:
         """The front's speed dx/dt: ``-v v_u / V_m`` on segment m (eq. 6).
 
         Parameters
@@ -534,7 +549,7 @@ class PouringSolution:
         m = self.segment_index(t)
         return -self.v * self.v_u / self.V(m)
 
-    def v_d(self):
+    def v_d(self) -> Value:
         """The front's speed on t_1 < t < t_3, as a magnitude: ``v_d = v v_u / (v + 2 v_u)`` (eq. 6, m = 1).
 
         The paper's text says ``v_d = v_u / (v + 2 v_u)``: a slip (not even a speed; see
@@ -554,7 +569,7 @@ class PouringSolution:
 
     first_front_speed_after_switch = v_d
 
-    def stall_position(self, m):
+    def stall_position(self, m: int) -> Value:
         """The stall position ``x(t_{2m-1}) = -m (v + v_u) r0 / (v_u theta_f) = -m lambda`` (eq. 8).
 
         Parameters
@@ -580,7 +595,7 @@ class PouringSolution:
         m = _check_index("m", m, 0)
         return -m * self._lam
 
-    def uphill_break_x(self, m, t):
+    def uphill_break_x(self, m: int, t: Value) -> Value:
         """The uphill break line ``x = v_u (t - t_{2m})``, emitted by the front at t_{2m-1}.
 
         It leaves the front (at ``-m lambda``) at t_{2m-1} and reaches the wall at t_{2m}. In the paper's
@@ -613,7 +628,7 @@ class PouringSolution:
         _check_real("t", t)
         return self.v_u * (t - self._t_even(m))
 
-    def downhill_break_x(self, m, t):
+    def downhill_break_x(self, m: int, t: Value) -> Value:
         """The downhill break line ``x = -v (t - t_{2m})``, emitted by the wall at t_{2m}.
 
         It reaches the front at t_{2m+1}, at ``-(m+1) lambda``. In the paper's Fig. 2 these are the dashed
@@ -648,7 +663,7 @@ class PouringSolution:
 
     # ------------------------------------------------------------------ region formulas
 
-    def r_wall_region(self, m, x):
+    def r_wall_region(self, m: int, x: Value) -> Value:
         """Eq. (9), first line: ``r = r0 + k theta_f x / m`` near the wall (no range check).
 
         Valid for t_{2m-2} < t < t_{2m} on ``max(-v (t - t_{2m-2}), v_u (t - t_{2m})) < x < 0``; it does
@@ -681,7 +696,7 @@ class PouringSolution:
         _check_real("x", x)
         return self.r0 + self.k * self.theta_f * x / m
 
-    def r_front_region(self, m, x, t):
+    def r_front_region(self, m: int, x: Value, t: Value) -> Value:
         """Eq. (9), second line: r behind the front (no range check).
 
         ``r = r0/2 + v_u V_m theta_f (x + v v_u t / V_m) / (m (m+1) (v+v_u)^2)``, valid for
@@ -718,7 +733,7 @@ class PouringSolution:
         return (self.r0 / 2 + self.v_u * Vm * self.theta_f * (x + self.v * self.v_u * t / Vm)
                 / (m * (m + 1) * (self.v + self.v_u) ** 2))
 
-    def h_region(self, m, x, t):
+    def h_region(self, m: int, x: Value, t: Value) -> Value:
         """Eq. (10): the static profile in region m (no range check).
 
         ``h = (m/2)(v+v_u) r0 / v_u + V_m theta_f (x + v v_u t / V_m) / ((m+1)(v+v_u))``, valid on
@@ -764,7 +779,7 @@ class PouringSolution:
             raise ValueError(f"x must be <= 0 (the domain is x <= 0), got {x!r}")
         _check_real("t", t, minimum=0)
 
-    def breakpoints(self, t):
+    def breakpoints(self, t: Value) -> list[Value]:
         """The places in [front(t), 0] between which r and h are both linear.
 
         On [0, t_1) these are the front and the wall. On [t_{2m-1}, t_{2m}) the uphill break
@@ -804,7 +819,7 @@ class PouringSolution:
             points.append(zero)
         return points
 
-    def r(self, x, t):
+    def r(self, x: Value, t: Value) -> Value:
         """The thickness of the rolling layer at (x, t) (eqs. 3 and 9); 0 left of the front.
 
         On [0, t_1) (regime A) ``r = r0 + k theta_f x`` on front <= x <= 0. For m >= 1 and
@@ -856,7 +871,7 @@ class PouringSolution:
             return self.r_wall_region(wall_m, x)
         return self.r_front_region(m, x, t)
 
-    def h(self, x, t):
+    def h(self, x: Value, t: Value) -> Value:
         """The static profile at (x, t) (eqs. 3 and 10); 0 left of the front.
 
         Region m of eq. (10) is ``v_u (t - t_{2m+2}) < x < v_u (t - t_{2m})`` (and x >= front); h is
@@ -900,7 +915,7 @@ class PouringSolution:
         j = _largest_true(lambda j: vu * (t - self._t_even(j)) >= x, guess)
         return self.h_region(j, x, t)
 
-    def slope(self, m):
+    def slope(self, m: int) -> Value:
         """Eq. (12): the static slope ``theta = (1 - v / (m (v + v_u))) theta_f`` on t_{2m-3} < t < t_{2m}.
 
         It is the slope of region m - 1 of eq. (10) (for m = 1, on 0 < t < t_2).
@@ -928,7 +943,7 @@ class PouringSolution:
         m = _check_index("m", m, 1)
         return self.theta_f - self.v * self.theta_f / (m * (self.v + self.v_u))
 
-    def wall_height(self, m):
+    def wall_height(self, m: int) -> Value:
         """Eq. (11): the height at the wall ``h(0, t_{2m}) = m (v + v_u) r0 / v_u``.
 
         Parameters
@@ -954,7 +969,7 @@ class PouringSolution:
         m = _check_index("m", m, 0)
         return m * (self.v + self.v_u) * self.r0 / self.v_u
 
-    def mass(self, t):
+    def mass(self, t: Value) -> Value:
         """The total of the grains, the integral of r + h over x <= 0: ``v r0 t`` (docs/model.md §1).
 
         Parameters
@@ -982,7 +997,7 @@ class PouringSolution:
 
     # ------------------------------------------------------------------ long times (floats)
 
-    def front_asymptotic(self, t):
+    def front_asymptotic(self, t: Value) -> Value:
         """The long-time front ``x ~ -sqrt(2 v r0 t / theta_f)`` (the paper omits the minus sign; docs/model.md §7).
 
         Parameters
@@ -1008,7 +1023,7 @@ class PouringSolution:
         _check_real("t", t, minimum=0)
         return -math.sqrt(2 * self.v * self.r0 * t / self.theta_f)
 
-    def slope_deficit_asymptotic(self, t):
+    def slope_deficit_asymptotic(self, t: Value) -> Value:
         """Eq. (13): ``theta_f - theta ~ (v / v_u) sqrt(r0 / (2 v theta_f t)) theta_f`` (docs/model.md §7).
 
         Parameters
@@ -1035,7 +1050,7 @@ class PouringSolution:
         return math.sqrt(self.r0 / (2 * self.v * self.theta_f * t)) * float(self.v / self.v_u) \
             * float(self.theta_f)
 
-    def front_speed_asymptotic(self, t):
+    def front_speed_asymptotic(self, t: Value) -> Value:
         """The long-time front speed ``~ -sqrt(v r0 / (2 theta_f t))``.
 
         Parameters

@@ -208,8 +208,8 @@ def check_invariants(sim: Simulation) -> None:
                 continue
             law = edge.law_speed(state, t)
             if abs(edge.speed - law) > tol("speed", law):
-                kind = type(edge).__name__.lower()
-                _fail("edge laws", f"a regime-{edge.regime} {kind} moves at {edge.speed}; its law gives {law}", t, x)
+                what = type(edge).__name__.lower()
+                _fail("edge laws", f"a regime-{edge.regime} {what} moves at {edge.speed}; its law gives {law}", t, x)
 
     # --- the profiles --------------------------------------------------------------------------
     r, h = sim.profiles()

@@ -16,7 +16,7 @@ every crossing.
 from __future__ import annotations
 
 from collections import Counter
-from typing import Any, Iterable, Iterator
+from typing import Any, Iterable, Iterator, cast
 
 import numpy as np
 
@@ -150,6 +150,11 @@ class Simulation:
     (Fraction(1, 1), Fraction(0, 1))
     """
 
+    # set in ``_setup``, for a type checker
+    _state: RunState
+    _count: int
+    _cache: tuple[PiecewiseLinear, PiecewiseLinear] | None
+
     def __init__(self, model: ThickFlow, *, r0: Number | None = None,
                  inflow: Iterable[tuple[Number, Number]] | None = None,
                  pile: Iterable[tuple[Number, Number]] | None = None,
@@ -160,12 +165,12 @@ class Simulation:
                             f"build one with ThickFlow(v=..., v_u=..., theta_f=...)")
         zero = model.zero
         pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
-        far = far_boundary(model, far, pts)
-        inflow = inflow_function(model, r0=r0, inflow=inflow)
-        self._setup(model, inflow=inflow, initial=PiecewiseLinear(pts), ground=StaticProfile(pts), far=far,
+        far_owner = far_boundary(model, far, pts)
+        r0_of_t = inflow_function(model, r0=r0, inflow=inflow)
+        self._setup(model, inflow=r0_of_t, initial=PiecewiseLinear(pts), ground=StaticProfile(pts), far=far_owner,
                     time=zero, count=0, mass0=None, check=check, fast=fast, history=history)
         state = self._state
-        if inflow.right(zero) > 0 or inflow.slope(zero) > 0:
+        if r0_of_t.right(zero) > 0 or r0_of_t.slope(zero) > 0:
             try:
                 _, touched = state.schedule.birth(state, zero)
             except UnsupportedRegimeError as exc:
@@ -622,7 +627,7 @@ class Simulation:
         """
         return self._step(None)
 
-    def _step(self, limit):
+    def _step(self, limit: Any) -> Event | None:
         """Process the next event with time <= limit (any time when limit is None)."""
         fast = self._fast
         if fast is not None and (self._in_fast or fast.ready(self)):
@@ -1174,7 +1179,7 @@ class Simulation:
         """
         self._need_history("break_paths")
         state = self._state
-        paths = list(state.paths.ended_breaks)
+        paths = list(cast("list[BreakPath]", state.paths.ended_breaks))      # not None with history
         for z in state.zones:
             paths += z.up.paths_in_flight(self.time) + z.down.paths_in_flight(self.time)
         return paths

@@ -7,6 +7,8 @@ law, so that a user can see exactly where the model stops.
 
 from __future__ import annotations
 
+from typing import Any
+
 from .numbers import text
 
 __all__ = ["UnsupportedRegimeError", "InvariantError"]
@@ -44,7 +46,7 @@ class UnsupportedRegimeError(RuntimeError):
     True
     """
 
-    def __init__(self, *, law: str, detail: str, time=None, x=None):
+    def __init__(self, *, law: str, detail: str, time: Any = None, x: Any = None) -> None:
         self.law = law
         self.detail = detail
         self.time = time
@@ -60,7 +62,7 @@ class UnsupportedRegimeError(RuntimeError):
         at = f" at {', '.join(where)}" if where else ""
         return f"{self.law} does not cover this state{at}: {self.detail}"
 
-    def at(self, time, x) -> "UnsupportedRegimeError":
+    def at(self, time: Any, x: Any) -> UnsupportedRegimeError:
         """A copy that names the time and the place, filling only what is missing.
 
         Parameters
@@ -108,7 +110,7 @@ class InvariantError(AssertionError):
     True
     """
 
-    def __init__(self, invariant: str, detail: str, *, time=None, x=None):
+    def __init__(self, invariant: str, detail: str, *, time: Any = None, x: Any = None) -> None:
         self.invariant = invariant
         self.detail = detail
         self.time = time

@@ -7,8 +7,10 @@ A ``ThickFlow`` is an immutable value. It fixes the run's number type once (see
 
 from __future__ import annotations
 
+from typing import Any
+
 from . import laws
-from .numbers import EXACT, decide_mode, kind_of, positive, rational_type, to_mode
+from .numbers import EXACT, Number, Value, decide_mode, kind_of, positive, rational_type, to_mode
 from .policy import ExactPolicy, FloatPolicy
 
 __all__ = ["ThickFlow"]
@@ -75,7 +77,23 @@ class ThickFlow:
     __slots__ = ("v", "v_u", "theta_f", "mode", "backend", "rational", "k", "c", "k_theta", "vu_theta",
                  "wall_gain", "zero", "policy")
 
-    def __init__(self, v, v_u, theta_f, *, exact: bool | None = None, backend: str = "fractions"):
+    # the slots, for a type checker (``__init__`` sets them through ``object.__setattr__``)
+    v: Value
+    v_u: Value
+    theta_f: Value
+    mode: str
+    backend: str
+    rational: Any
+    k: Value
+    c: Value
+    k_theta: Value
+    vu_theta: Value
+    wall_gain: Value
+    zero: Value
+    policy: ExactPolicy | FloatPolicy
+
+    def __init__(self, v: Number, v_u: Number, theta_f: Number, *, exact: bool | None = None,
+                 backend: str = "fractions") -> None:
         raw = {"v": v, "v_u": v_u, "theta_f": theta_f}
         for name, value in raw.items():
             kind_of(value, name)
@@ -107,7 +125,7 @@ class ThickFlow:
         """
         return self.mode == EXACT
 
-    def number(self, value, name: str):
+    def number(self, value: Number, name: str) -> Value:
         """Bring a user value into this model's number type.
 
         Parameters

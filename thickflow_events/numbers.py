@@ -19,7 +19,7 @@ import numbers as _abc
 import sys
 from decimal import Decimal
 from fractions import Fraction
-from typing import Any, Union
+from typing import Any, Iterator, Union
 
 __all__ = ["Number", "Value", "EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root", "unlimited_digits", "text"]
 
@@ -36,7 +36,7 @@ or a ``thickflow_events.surd.QuadraticSurd`` once a law needs a square root; a f
 run. It is ``Any`` to a type checker, since these types share no common static type."""
 
 
-def kind_of(value, name: str) -> str:
+def kind_of(value: object, name: str) -> str:
     """Classify a user value as exact or float.
 
     Parameters
@@ -89,7 +89,7 @@ def _float_fix(value) -> str:
     return f"Fraction({repr(str(value))})"
 
 
-def decide_mode(named_values: dict, exact: bool | None = None) -> str:
+def decide_mode(named_values: dict[str, Any], exact: bool | None = None) -> str:
     """Decide a run's mode from its parameters.
 
     Parameters
@@ -147,7 +147,7 @@ def decide_mode(named_values: dict, exact: bool | None = None) -> str:
     return FLOAT
 
 
-def rational_type(backend: str | None):
+def rational_type(backend: str | None) -> Any:
     """The exact number type of a backend.
 
     Parameters
@@ -187,7 +187,7 @@ def rational_type(backend: str | None):
     raise ValueError(f"backend must be 'fractions' or 'gmpy2' (got {backend!r})")
 
 
-def to_mode(value, mode: str, name: str, rational=Fraction):
+def to_mode(value: Number, mode: str, name: str, rational: Any = Fraction) -> Value:
     """Convert a user value into a run's number type.
 
     Parameters
@@ -235,7 +235,8 @@ def to_mode(value, mode: str, name: str, rational=Fraction):
             return rational(int(value))
         if isinstance(value, Decimal):
             value = Fraction(value)
-        return rational(value) if rational is Fraction else rational(int(value.numerator), int(value.denominator))
+        return rational(value) if rational is Fraction else rational(int(value.numerator),   # type: ignore[union-attr]
+                                                                     int(value.denominator))  # type: ignore[union-attr]
     return float(value)
 
 
@@ -244,7 +245,7 @@ def _check_finite(value, name: str) -> None:
         raise ValueError(f"{name} must be a finite number (got {value!r})")
 
 
-def positive(value, name: str) -> None:
+def positive(value: Value, name: str) -> None:
     """Check that a value is a finite number > 0.
 
     Parameters
@@ -276,7 +277,7 @@ def positive(value, name: str) -> None:
         raise ValueError(f"{name} must be a positive number (got {value!r})")
 
 
-def nonnegative(value, name: str) -> None:
+def nonnegative(value: Value, name: str) -> None:
     """Check that a value is a finite number >= 0.
 
     Parameters
@@ -308,7 +309,7 @@ def nonnegative(value, name: str) -> None:
         raise ValueError(f"{name} must be a number >= 0 (got {value!r})")
 
 
-def square_root(value):
+def square_root(value: Value) -> Value | None:
     """The square root of ``value >= 0`` in its own number type, or None when it has none there.
 
     Parameters
@@ -345,7 +346,7 @@ def square_root(value):
 
 
 @contextlib.contextmanager
-def unlimited_digits():
+def unlimited_digits() -> Iterator[None]:
     """Within this block ints of any length convert to and from text.
 
     An exact run's numbers can outgrow the 4300 digits Python converts by default; checkpoints and
@@ -374,7 +375,7 @@ def unlimited_digits():
         sys.set_int_max_str_digits(old)
 
 
-def text(value) -> str:
+def text(value: object) -> str:
     """``str(value)``, in full however many digits an exact number has.
 
     Parameters

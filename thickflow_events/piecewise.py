@@ -45,9 +45,11 @@ import numbers
 import operator
 from bisect import bisect_left, bisect_right
 from fractions import Fraction
+from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from .numbers import Value
 from .surd import QuadraticSurd
 
 __all__ = ["PiecewiseLinear"]
@@ -179,10 +181,25 @@ class PiecewiseLinear:
     __slots__ = ("_xs", "_yl", "_yr", "_cl", "_cr", "_exact", "_zero",
                  "_hash", "_cum", "_farr")
 
+    # the slots, for a type checker (``_setup`` sets them through ``object.__setattr__``)
+    _xs: tuple[Any, ...]
+    _yl: tuple[Any, ...]
+    _yr: tuple[Any, ...]
+    _cl: Any
+    _cr: Any
+    _exact: bool
+    _zero: Any
+    _hash: int | None
+    _cum: Any
+    _farr: Any
+
     # Make numpy defer to our reflected operators (``np.float64(2) * f``).
     __array_ufunc__ = None
 
-    def __init__(self, points=(), *, constant=None):
+    def __init__(self, points: Iterable[Iterable[Value]] = (), *, constant: Value | None = None) -> None:
+        xs: list[Any]
+        yl: list[Any]
+        yr: list[Any]
         xs, yl, yr = [], [], []
         for i, p in enumerate(points):
             try:
@@ -248,7 +265,7 @@ class PiecewiseLinear:
         s(self, "_farr", None)
 
     @classmethod
-    def _from_raw(cls, xs, yl, yr, constant):
+    def _from_raw(cls, xs: Iterable[Any], yl: Iterable[Any], yr: Iterable[Any], constant: Any) -> PiecewiseLinear:
         """Build from already validated tuples (canonicalises, no checks)."""
         obj = cls.__new__(cls)
         obj._setup(tuple(xs), tuple(yl), tuple(yr), constant)
@@ -271,7 +288,7 @@ class PiecewiseLinear:
     # -- properties ---------------------------------------------------------
 
     @property
-    def points(self):
+    def points(self) -> tuple[tuple[Value, Value, Value], ...]:
         """The canonical breakpoints.
 
         Returns
@@ -291,7 +308,7 @@ class PiecewiseLinear:
         return tuple(zip(self._xs, self._yl, self._yr))
 
     @property
-    def breakpoints(self):
+    def breakpoints(self) -> tuple[Value, ...]:
         """The x coordinates of the canonical breakpoints.
 
         Returns
@@ -307,7 +324,7 @@ class PiecewiseLinear:
         return self._xs
 
     @property
-    def jumps(self):
+    def jumps(self) -> tuple[Value, ...]:
         """The breakpoints where the left and right values differ.
 
         Returns
@@ -327,7 +344,7 @@ class PiecewiseLinear:
         return tuple(x for x, a, b in zip(self._xs, self._yl, self._yr) if a != b)
 
     @property
-    def constant_left(self):
+    def constant_left(self) -> Value:
         """The constant value of the function left of all breakpoints.
 
         Examples
@@ -338,7 +355,7 @@ class PiecewiseLinear:
         return self._cl
 
     @property
-    def constant_right(self):
+    def constant_right(self) -> Value:
         """The constant value of the function right of all breakpoints.
 
         Examples
@@ -349,7 +366,7 @@ class PiecewiseLinear:
         return self._cr
 
     @property
-    def is_exact(self):
+    def is_exact(self) -> bool:
         """True if every stored number is an int or a Fraction.
 
         Examples
@@ -409,7 +426,7 @@ class PiecewiseLinear:
 
     # -- evaluation ---------------------------------------------------------
 
-    def __call__(self, x):
+    def __call__(self, x: Value | np.ndarray) -> Any:
         """Evaluate at ``x``, taking the right-hand limit ``f(x+)`` at jumps.
 
         Parameters
@@ -493,7 +510,7 @@ class PiecewiseLinear:
         out = np.where(np.isnan(xf), np.nan, out)
         return np.asarray(out, dtype=np.float64)
 
-    def left(self, x):
+    def left(self, x: Value) -> Value:
         """The left-hand limit ``f(x-)``.
 
         Parameters
@@ -525,7 +542,7 @@ class PiecewiseLinear:
             return x
         return self._left_raw(x)
 
-    def right(self, x):
+    def right(self, x: Value) -> Value:
         """The right-hand limit ``f(x+)``, the same as ``f(x)``.
 
         Parameters
@@ -557,7 +574,7 @@ class PiecewiseLinear:
             return x
         return self._right_raw(x)
 
-    def slope(self, x, side="right"):
+    def slope(self, x: Value, side: str = "right") -> Value:
         """The slope of the piece at ``x``.
 
         Parameters
@@ -604,7 +621,7 @@ class PiecewiseLinear:
             return self._zero
         return _div(self._yl[i] - self._yr[i - 1], xs[i] - xs[i - 1])
 
-    def slopes(self):
+    def slopes(self) -> tuple[Value, ...]:
         """The slopes of the finite pieces between consecutive breakpoints.
 
         Returns
@@ -655,7 +672,7 @@ class PiecewiseLinear:
             return cum[k]
         return cum[k] + _div((x - x0) * (self._yr[k] + self._interp(k, x)), 2)
 
-    def integral(self, a=None, b=None):
+    def integral(self, a: Value | None = None, b: Value | None = None) -> Value:
         """The exact integral of the function from ``a`` to ``b``.
 
         Parameters
@@ -711,7 +728,7 @@ class PiecewiseLinear:
 
     # -- extrema ------------------------------------------------------------
 
-    def min(self):
+    def min(self) -> Value:
         """The infimum over the real line.
 
         Returns
@@ -732,7 +749,7 @@ class PiecewiseLinear:
             return self._cl
         return min(min(self._yl), min(self._yr))
 
-    def max(self):
+    def max(self) -> Value:
         """The supremum over the real line.
 
         Returns
@@ -755,7 +772,7 @@ class PiecewiseLinear:
 
     # -- conversion ---------------------------------------------------------
 
-    def to_float(self):
+    def to_float(self) -> PiecewiseLinear:
         """A copy of the function with every number converted to float.
 
         Returns
@@ -794,13 +811,13 @@ class PiecewiseLinear:
             raise _exact_float_error(c, "combining it with", sampling=False)
         return c
 
-    def _map(self, fn):
+    def _map(self, fn: Callable[[Any], Any]) -> PiecewiseLinear:
         """Apply ``fn`` to every value (x unchanged). Runtime complexity: O(n)."""
         return type(self)._from_raw(
             self._xs, tuple(map(fn, self._yl)), tuple(map(fn, self._yr)),
             fn(self._cl))
 
-    def _combine(self, other, op):
+    def _combine(self, other: PiecewiseLinear, op: Callable[[Any, Any], Any]) -> PiecewiseLinear:
         """Pointwise ``op`` of two functions on the merged breakpoints.
 
         Runtime complexity: O((n + m) log(n + m)).
@@ -814,7 +831,7 @@ class PiecewiseLinear:
         yr = tuple(op(self._right_raw(x), other._right_raw(x)) for x in xs)
         return type(self)._from_raw(xs, yl, yr, op(self._cl, other._cl))
 
-    def __add__(self, other):
+    def __add__(self, other: PiecewiseLinear | Value) -> PiecewiseLinear:
         """``f + g`` pointwise, or ``f + c`` for a scalar ``c``.
 
         Parameters
@@ -858,7 +875,7 @@ class PiecewiseLinear:
             return NotImplemented
         return self._map(lambda y: c + y)
 
-    def __sub__(self, other):
+    def __sub__(self, other: PiecewiseLinear | Value) -> PiecewiseLinear:
         """``f - g`` pointwise, or ``f - c`` for a scalar ``c``.
 
         Parameters
@@ -907,7 +924,7 @@ class PiecewiseLinear:
         """``+f`` (the function itself)."""
         return self
 
-    def __mul__(self, other):
+    def __mul__(self, other: Value) -> PiecewiseLinear:
         """``f * a`` for a scalar ``a`` (``a * f`` is the same).
 
         Parameters

@@ -42,12 +42,22 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 from . import laws
 from .engine import EventKind, Simulation
 from .model import ThickFlow
+from .numbers import Number, Value
+from .piecewise import PiecewiseLinear
 from .stratigraphy import stratigraphy
+
+if TYPE_CHECKING:
+    import os
+
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .family import BoundaryPath, BreakPath
 
 __all__ = [
     "figure1", "figure2", "figure3", "spacetime", "profiles_at", "layers_figure", "save",
@@ -59,7 +69,7 @@ INSTALL_HINT = "pip install 'thickflow_events[plot]'"
 """What to run when matplotlib is missing."""
 
 _STALL_KINDS = (EventKind.FRONT_A_TO_B, EventKind.DOWNHILL_AT_FRONT)
-_STYLE = {
+_STYLE: dict[str, dict[str, Any]] = {
     "uphill": {"color": "tab:red", "linestyle": "-", "linewidth": 1.0},
     "downhill": {"color": "tab:blue", "linestyle": "--", "linewidth": 1.0},
     "front": {"color": "black", "linestyle": "-", "linewidth": 2.0},
@@ -79,7 +89,7 @@ _LABEL = {
 }
 
 
-def require_matplotlib():
+def require_matplotlib() -> type[Figure]:
     """Import matplotlib and return its ``Figure`` class.
 
     Returns
@@ -107,7 +117,7 @@ def require_matplotlib():
 
 # --- exact data ---------------------------------------------------------------------------------
 
-def polyline(f, a, b):
+def polyline(f: PiecewiseLinear, a: Value, b: Value) -> tuple[list[Any], list[Any]]:
     """The exact vertices of a piecewise-linear function on [a, b], for drawing.
 
     Both one-sided values appear at a jump (two vertices with the same x). No sampling: straight
@@ -162,7 +172,7 @@ def _need_history(sim, what):
                          f"Simulation(model, r0=..., history=True)")
 
 
-def break_paths(sim) -> list:
+def break_paths(sim: Simulation) -> list[BreakPath]:
     """The paths of every break so far, as ``sim.break_paths()`` gives them.
 
     Parameters
@@ -195,7 +205,7 @@ def break_paths(sim) -> list:
     return sorted(sim.break_paths(), key=lambda p: (p.t0, p.x0, p.family))
 
 
-def boundary_paths(sim) -> list:
+def boundary_paths(sim: Simulation) -> list[BoundaryPath]:
     """The paths of the zones' boundaries so far, as ``sim.boundary_paths()`` gives them.
 
     Parameters
@@ -295,7 +305,7 @@ class SpaceTime:
     events: tuple
 
 
-def record_spacetime(sim, until=None, *, events=None) -> SpaceTime:
+def record_spacetime(sim: Simulation, until: Number | None = None, *, events: int | None = None) -> SpaceTime:
     """Advance a simulation and record its space-time diagram, exactly.
 
     Between consecutive events every boundary moves straight, so the rolling zones ``sim.zones()``
@@ -349,6 +359,8 @@ def record_spacetime(sim, until=None, *, events=None) -> SpaceTime:
             raise ValueError(f"until ({until}) is before the current time ({sim.time}); "
                              f"time only moves forward: pass until >= {sim.time}")
     t_start = sim.time
+    patches: list[ZonePatch]
+    done: list[Any]
     patches, done = [], []
     while True:
         nxt = sim.next_event_time()
@@ -369,14 +381,14 @@ def record_spacetime(sim, until=None, *, events=None) -> SpaceTime:
             for (l1, h1), (l2, h2) in zip(z1, z2):
                 patches.append(ZonePatch(t_a, t_b, 2 * l1 - l2, 2 * h1 - h2, 2 * l2 - l1, 2 * h2 - h1))
         if not take:
-            sim.run_until(until)
+            sim.run_until(until)                   # type: ignore[arg-type]  # not None without events
             break
         done += sim.run_until(t_b)       # every event at t_b (ties are processed together)
     return SpaceTime(sim.model, t_start, sim.time, tuple(patches), tuple(break_paths(sim)),
                      tuple(boundary_paths(sim)), tuple(done))
 
 
-def stage_times(model, r0, period=1) -> list:
+def stage_times(model: ThickFlow, r0: Number, period: int = 1) -> list[Value]:
     """The five times of the stages (a)-(e) of the paper's Fig. 1 for one period, from the engine.
 
     With the engine's event times t_{2m-2}, t_{2m-1}, t_{2m}, t_{2m+1} (t_0 = 0): (a) the middle of
@@ -440,7 +452,8 @@ def _same(a, b, exact):
     return a == b if exact else abs(a - b) <= 1e-9 * (1 + abs(a) + abs(b))
 
 
-def slope_runs(model, r0, periods=6) -> tuple:
+def slope_runs(model: ThickFlow, r0: Number,
+               periods: int = 6) -> tuple[list[tuple[Value, Value, Value]], list[tuple[Value, Value]]]:
     """The slopes of h measured from the engine's profiles, as runs.
 
     Between consecutive events the slopes of h on the pile are constant; each interval's slopes are
@@ -479,6 +492,9 @@ def slope_runs(model, r0, periods=6) -> tuple:
     if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
         raise ValueError(f"periods must be a whole number >= 1 (got {periods!r})")
     sim = Simulation(model, r0=r0)
+    open_runs: list[list[Any]]
+    runs: list[tuple[Any, ...]]
+    two: list[tuple[Any, Any]]
     open_runs, runs, two = [], [], []
     while sim.event_count < 2 * periods:
         t_a, t_b = sim.time, sim.next_event_time()
@@ -508,7 +524,7 @@ def slope_runs(model, r0, periods=6) -> tuple:
 
 # --- drawing --------------------------------------------------------------------------------------
 
-def _new_figure(figsize):
+def _new_figure(figsize: tuple[float, float]) -> Figure:
     """A constrained-layout figure: pyplot's when the program uses pyplot (so that ``plt.show()``
     shows it), a bare Figure otherwise."""
     import sys
@@ -519,7 +535,7 @@ def _new_figure(figsize):
     return Figure(figsize=figsize, layout="constrained")
 
 
-def _axes(ax, figsize):
+def _axes(ax: Any, figsize: tuple[float, float]) -> tuple[Figure, Any]:
     require_matplotlib()
     if ax is not None:
         return ax.figure, ax
@@ -540,9 +556,10 @@ def _f(values):
     return [float(v) for v in values]
 
 
-def spacetime(source, until=None, *, events=None, ax=None, shade=True, show_breaks=True,
-              show_boundaries=True, mark_events=False, transpose=False, title=None,
-              figsize=(6.4, 4.8)):
+def spacetime(source: Simulation | SpaceTime, until: Number | None = None, *, events: int | None = None,
+              ax: Axes | None = None, shade: bool = True, show_breaks: bool = True,
+              show_boundaries: bool = True, mark_events: bool = False, transpose: bool = False,
+              title: str | None = None, figsize: tuple[float, float] = (6.4, 4.8)) -> Figure:
     """A space-time diagram of any run.
 
     Rolling zones are shaded, static regions blank, the breaks and the boundaries drawn as exact
@@ -667,7 +684,8 @@ def spacetime(source, until=None, *, events=None, ax=None, shade=True, show_brea
     return fig
 
 
-def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figsize=(6.4, 5.2)):
+def figure2(model: ThickFlow, r0: Number, periods: int = 4, *, ax: Axes | None = None, shade: bool = False,
+            transpose: bool = False, figsize: tuple[float, float] = (6.4, 5.2)) -> Figure:
     """The paper's Fig. 2: the space-time diagram of the pouring problem, from the engine's events.
 
     Runs to t_{2N+1} (N = ``periods``; the stall x_{N+1}) and draws the front's path, the uphill
@@ -734,7 +752,7 @@ def figure2(model, r0, periods=4, *, ax=None, shade=False, transpose=False, figs
     side = ax.secondary_yaxis("right") if transpose else ax.secondary_xaxis("top")
     side.set_gid("stall labels")
     bbox = ax.get_position()
-    fig_w, fig_h = ax.figure.get_size_inches()
+    fig_w, fig_h = ax.figure.get_size_inches()     # type: ignore[union-attr]  # a Figure, or a SubFigure's
     room = (bbox.height * fig_h if transpose else bbox.width * fig_w) * 72      # points along the axis
     per_label = 14 if transpose else 10 + 5 * len(str(len(xs)))                 # points one label needs
     step = max(1, -(-len(xs) * per_label // max(int(room), 1)))
@@ -755,7 +773,7 @@ def _draw_profiles(ax, r, h, a, b, *, color_r="tab:blue", color_h="tab:brown", l
             label="r (rolling)" if label is None else f"r, {label}")
 
 
-def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
+def figure1(model: ThickFlow, r0: Number, *, period: int = 1, figsize: tuple[float, float] = (6.4, 9.0)) -> Figure:
     """The paper's Fig. 1: the exact profiles r and h at the five stages (a)-(e) of one period.
 
     For period m (the paper shows m = 1): (a) t_{2m-2} < t < t_{2m-1}, (b) t = t_{2m-1} (a stall),
@@ -796,7 +814,7 @@ def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
     require_matplotlib()
     times = stage_times(model, r0, period)
     sim = Simulation(model, r0=r0)
-    profiles = []
+    profiles: list[tuple[Any, Any, PiecewiseLinear, PiecewiseLinear]] = []
     for t in times:
         sim.run_until(t)
         profiles.append((sim.time, sim.front, *sim.profiles()))
@@ -819,7 +837,8 @@ def figure1(model, r0, *, period=1, figsize=(6.4, 9.0)):
     return fig
 
 
-def figure3(model, r0, periods=6, *, ax=None, asymptote=True, figsize=(7.4, 4.2)):
+def figure3(model: ThickFlow, r0: Number, periods: int = 6, *, ax: Axes | None = None, asymptote: bool = True,
+            figsize: tuple[float, float] = (7.4, 4.2)) -> Figure:
     """The paper's Fig. 3: theta / theta_f against time, the slope of h measured from the engine.
 
     Each horizontal line (``gid='slope'``) is one slope of h on the pile, for as long as it lasts
@@ -892,7 +911,8 @@ def figure3(model, r0, periods=6, *, ax=None, asymptote=True, figsize=(7.4, 4.2)
     return fig
 
 
-def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
+def profiles_at(sim: Simulation, times: Iterable[Number], *, axes: Sequence[Axes] | None = None,
+                figsize: tuple[float, float] = (6.4, 5.6)) -> Figure:
     """Draw r and h of a simulation at chosen times, advancing it through them in order.
 
     Two panels, h on top and r below, one line per time coloured along viridis (``gid='h'`` and
@@ -952,7 +972,7 @@ def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
         ax_h, ax_r = fig.subplots(2, 1, sharex=True)
     else:
         ax_h, ax_r = axes
-        fig = ax_h.figure
+        fig = ax_h.figure                          # type: ignore[assignment]  # the caller's (Sub)Figure
     cmap = colormaps["viridis"]
     for i, (t, r, h) in enumerate(snaps):
         c = cmap(i / max(len(snaps) - 1, 1))
@@ -967,7 +987,9 @@ def profiles_at(sim, times, *, axes=None, figsize=(6.4, 5.6)):
     return fig
 
 
-def layers_figure(model, r0, periods=6, *, times=None, ax=None, cmap="viridis", figsize=(8.0, 4.0)):
+def layers_figure(model: ThickFlow, r0: Number, periods: int = 6, *, times: Iterable[Number] | None = None,
+                  ax: Axes | None = None, cmap: str = "viridis",
+                  figsize: tuple[float, float] = (8.0, 4.0)) -> Figure:
     """The pile's internal layers: the isochrones h(., t_k) inside the final pile, by deposition time.
 
     By default the times are the engine's stall times t_1, t_3, ..., t_{2N+1} (N = ``periods``):
@@ -1058,7 +1080,7 @@ def layers_figure(model, r0, periods=6, *, times=None, ax=None, cmap="viridis", 
     return fig
 
 
-def save(fig, path) -> str:
+def save(fig: Figure, path: str | os.PathLike[str]) -> str:
     """Save a figure as PNG or SVG, chosen by the suffix of the path.
 
     Parameters

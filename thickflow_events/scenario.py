@@ -6,9 +6,15 @@ the model's arithmetic policy (a float in an exact run raises TypeError).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, Iterable
+
 from . import laws
-from .numbers import positive
+from .numbers import Number, positive
 from .piecewise import PiecewiseLinear
+
+if TYPE_CHECKING:
+    from .far import ClosedWall, OpenEdge
+    from .model import ThickFlow
 
 __all__ = ["pile_points", "inflow_function"]
 
@@ -21,7 +27,7 @@ def _pair(item, name, i):
     return a, b
 
 
-def pile_points(model, pile):
+def pile_points(model: ThickFlow, pile: Iterable[tuple[Number, Number]]) -> list[tuple[Any, Any, Any]]:
     """Check an initial static pile and return its points.
 
     Parameters
@@ -73,7 +79,7 @@ def pile_points(model, pile):
         pts.append((model.number(x, f"pile[{i}] x"), model.number(h, f"pile[{i}] h")))
     if not pts:
         raise ValueError("pile must have at least one point, the last one at x = 0 (got [])")
-    merged = []                                   # (x, h_left, h_right, index of the first point)
+    merged: list[tuple[Any, Any, Any, int]] = []  # (x, h_left, h_right, index of the first point)
     for i, (x, h) in enumerate(pts):
         if merged and x == merged[-1][0]:
             if merged[-1][3] != i - 1:
@@ -103,7 +109,8 @@ def pile_points(model, pile):
     return [(x, a, b) for x, a, b, _ in merged]
 
 
-def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
+def inflow_function(model: ThickFlow, r0: Number | None = None,
+                    inflow: Iterable[tuple[Number, Number]] | None = None) -> PiecewiseLinear:
     """Check the inflow and return r0(t).
 
     Parameters
@@ -159,7 +166,7 @@ def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
     if isinstance(inflow, (str, bytes)) or not hasattr(inflow, "__iter__"):
         raise TypeError(f"inflow must be a list of (t, r0) pairs (got {inflow!r})")
     pts = []
-    for i, item in enumerate(inflow):
+    for i, item in enumerate(inflow):           # type: ignore[arg-type]  # not None: r0 is None here
         t, q = _pair(item, "inflow", i)
         t, q = model.number(t, f"inflow[{i}] t"), model.number(q, f"inflow[{i}] r0")
         if not q >= 0 or q != q:
@@ -173,7 +180,7 @@ def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
     if pts[0][0] != 0:
         raise ValueError(f"the inflow schedule must start at t = 0 (got t = {pts[0][0]}); "
                          f"write [(0, 0), ({pts[0][0]}, 0), ({pts[0][0]}, q)] to start pouring later")
-    merged = []
+    merged: list[tuple[Any, Any, Any, bool]] = []
     for i, (t, q) in enumerate(pts):
         if merged and t < merged[-1][0]:
             raise ValueError(f"inflow times must not decrease: inflow[{i}] t = {t} comes after "
@@ -189,7 +196,7 @@ def inflow_function(model, r0=None, inflow=None) -> PiecewiseLinear:
     return PiecewiseLinear([(t, a, b) for t, a, b, _ in merged])
 
 
-def far_boundary(model, far, pile_pts):
+def far_boundary(model: ThickFlow, far: OpenEdge | ClosedWall | None, pile_pts: list[tuple[Any, Any, Any]]) -> Any:
     """Check the far boundary and build its owner.
 
     Parameters

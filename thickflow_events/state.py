@@ -16,10 +16,17 @@ the methods below; ``Simulation`` (``engine.py``) holds one and drives the queue
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from . import laws
 from .boundaries import InflowSchedule, InflowWall
 from .family import BoundaryPath, Family
 from .zone import Zone
+
+if TYPE_CHECKING:
+    from .model import ThickFlow
+    from .piecewise import PiecewiseLinear
+    from .static import StaticProfile
 
 __all__ = ["RunState", "PathRecorder"]
 
@@ -54,6 +61,17 @@ class RunState:
 
     __slots__ = ("model", "policy", "inflow", "initial", "ground", "zones", "wall", "far", "schedule",
                  "paths")
+
+    model: ThickFlow
+    policy: Any
+    inflow: PiecewiseLinear
+    initial: PiecewiseLinear
+    ground: StaticProfile
+    zones: list[Zone]
+    wall: InflowWall
+    far: Any
+    schedule: InflowSchedule
+    paths: PathRecorder
 
     def __init__(self, model, policy, *, inflow, initial, ground, far, track):
         self.model = model

@@ -9,7 +9,9 @@ reads it ahead of fronts and in the gaps between zones.
 from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
+from typing import Any, Iterable
 
+from .numbers import Value
 from .piecewise import PiecewiseLinear
 
 __all__ = ["StaticProfile"]
@@ -41,14 +43,19 @@ class StaticProfile:
 
     __slots__ = ("xs", "left", "right", "floor")
 
-    def __init__(self, points, floor=None):
+    xs: list[Any]
+    left: list[Any]
+    right: list[Any]
+    floor: Any
+
+    def __init__(self, points: Iterable[tuple[Value, Value, Value]], floor: Value | None = None) -> None:
         pts = list(points)
         self.xs = [p[0] for p in pts]
         self.left = [p[1] for p in pts]
         self.right = [p[2] for p in pts]
         self.floor = floor if floor is not None else self.left[0]
 
-    def value_left(self, x):
+    def value_left(self, x: Value) -> Value:
         """The surface height just left of ``x``.
 
         Parameters
@@ -84,7 +91,7 @@ class StaticProfile:
         y0, y1 = self.right[i - 1], self.left[i]
         return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 
-    def slope_left(self, x):
+    def slope_left(self, x: Value) -> Value:
         """The slope of the piece just left of ``x``.
 
         Parameters
@@ -114,7 +121,7 @@ class StaticProfile:
             return self.floor - self.floor
         return (self.left[i] - self.right[i - 1]) / (xs[i] - xs[i - 1])
 
-    def breaks_around(self, x) -> list:
+    def breaks_around(self, x: Value) -> list[Value]:
         """The breakpoints on either side of ``x``, for snapping a place to one.
 
         Parameters
@@ -141,7 +148,7 @@ class StaticProfile:
         i = bisect_right(xs, x)
         return xs[max(i - 1, 0):i + 1]
 
-    def break_below(self, x):
+    def break_below(self, x: Value) -> Value | None:
         """The largest breakpoint strictly left of ``x``.
 
         Parameters
@@ -168,7 +175,7 @@ class StaticProfile:
         i = bisect_left(self.xs, x)
         return self.xs[i - 1] if i else None
 
-    def assign(self, a, b, ya, yb) -> None:
+    def assign(self, a: Value, b: Value, ya: Value, yb: Value) -> None:
         """Lay the straight surface from ``(a, ya)`` to ``(b, yb)`` over [a, b], keeping the rest.
 
         The old values just outside [a, b] stay as the outer one-sided limits at a and b.
@@ -204,7 +211,7 @@ class StaticProfile:
         self.left[lo:hi] = [outer_a, yb]
         self.right[lo:hi] = [ya, outer_b]
 
-    def value_right(self, x):
+    def value_right(self, x: Value) -> Value:
         """The surface height just right of ``x``.
 
         Parameters
@@ -229,7 +236,7 @@ class StaticProfile:
         """
         return self._on_piece(bisect_right(self.xs, x), x)
 
-    def points(self, a, b) -> list:
+    def points(self, a: Value | None, b: Value) -> list[tuple[Value, Value, Value]]:
         """The surface on [a, b] as points, the ends included.
 
         Parameters

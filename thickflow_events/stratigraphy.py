@@ -27,11 +27,18 @@ Fraction(169, 15)
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any, Iterable
+
+from .numbers import Number
+
+if TYPE_CHECKING:
+    from .engine import Simulation
+    from .piecewise import PiecewiseLinear
 
 __all__ = ["stratigraphy"]
 
 
-def stratigraphy(sim, times) -> list:
+def stratigraphy(sim: Simulation, times: Iterable[Number]) -> list[PiecewiseLinear]:
     """Advance a simulation through some times and return the isochrones ``h(., t_k)``.
 
     Parameters
@@ -88,7 +95,7 @@ def stratigraphy(sim, times) -> list:
             raise ValueError(f"times[{i}] must be a finite time (got {t!r})")
         ts.append(t)
     order = sorted(range(len(ts)), key=ts.__getitem__)
-    out = [None] * len(ts)
+    out: list[Any] = [None] * len(ts)
     for i in order:
         sim.run_until(ts[i])          # the first call raises ValueError before moving, if any t < now
         out[i] = sim.profiles()[1]

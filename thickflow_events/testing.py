@@ -106,7 +106,7 @@ def _ratio_param(ratio):
 
 # --- models --------------------------------------------------------------------------------------
 
-def _model_params(ratio=None):
+def _model_params(ratio: Any = None) -> st.SearchStrategy[tuple[Any, Any, Any]]:
     """(v, v_u, theta_f) as rationals: v_u in [1/4, 4], v / v_u in [1/20, 5] (or ``ratio``),
     theta_f in [1/10, 3]; each shrinks to 1."""
     return st.tuples(_rationals(F(1, 4), 4, pivot=1, den=4), _ratio_param(ratio),
@@ -144,7 +144,7 @@ def models(exact: bool = True, backend: str | None = None,
     ...     assert m.exact and m.v / m.v_u == Fraction(3, 10) and 0 < m.theta_f <= 3
     >>> test_ratio()
     """
-    kw = {} if backend is None else {"backend": backend}
+    kw: dict[str, Any] = {} if backend is None else {"backend": backend}
     return _model_params(ratio).map(lambda p: ThickFlow(*p, exact=exact, **kw))
 
 
@@ -461,7 +461,7 @@ class Scenario:
             kw["far"] = self.far
         return kw
 
-    def simulation(self, **options: bool) -> Simulation:
+    def simulation(self, **options: Any) -> Simulation:
         """A fresh ``Simulation`` of this scenario.
 
         Parameters
@@ -516,7 +516,7 @@ class Scenario:
         return f"Scenario({', '.join(parts)})"
 
 
-def _replace(s, **changes):
+def _replace(s: Scenario, **changes: Any) -> Scenario:
     from dataclasses import replace
     return replace(s, **changes)
 
