@@ -142,7 +142,7 @@ def _everything():
 
 def test_every_module_function_and_class_has_a_docstring():
     """Private helpers and the engine's internal modules need no sections, but a docstring each."""
-    missing = [where for where, obj in _everything() if not (obj.__doc__ or "").strip()]
+    missing = [where for where, obj in _everything() if not (inspect.getdoc(obj) or "").strip()]
     assert not missing, f"no docstring: {missing}"
 
 

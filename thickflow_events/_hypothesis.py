@@ -16,6 +16,7 @@ __all__ = []
 
 
 def _from_type(thing):
+    """The strategy ``st.from_type(ThickFlow)`` resolves to: ``testing.models()``."""
     from .testing import models
     return models()
 

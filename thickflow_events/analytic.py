@@ -85,6 +85,7 @@ FURTHER_SLIPS_IN_THE_PAPER = [
 
 
 def _is_real(value) -> bool:
+    """True for a real number that is not a bool."""
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
@@ -148,6 +149,9 @@ def _largest_true(pred, guess) -> int:
 
 
 def _float_or_none(compute):
+    """``compute()``, or None when it overflows, fails or is not finite (for the float-only
+    asymptotics).
+    """
     try:
         value = compute()
     except (OverflowError, ValueError, ZeroDivisionError, TypeError):
@@ -333,6 +337,9 @@ class PouringSolution:
         return m * self.v + (m + 1) * self.v_u
 
     def _zero_like(self, *values):
+        """Zero in the number type of the solution and of ``values`` (a float as soon as one of them
+        is).
+        """
         z = self._zero
         for a in values:
             z = z + (a - a)
@@ -774,6 +781,7 @@ class PouringSolution:
     # ------------------------------------------------------------------ profiles
 
     def _check_xt(self, x, t):
+        """Check a place ``x <= 0`` and a time ``t >= 0`` (ValueError otherwise)."""
         _check_real("x", x)
         if x > 0:
             raise ValueError(f"x must be <= 0 (the domain is x <= 0), got {x!r}")

@@ -162,6 +162,9 @@ def _carries_step(state, up, end):
 
 
 def _refuse_step(state, z, end, where):
+    """Raise UnsupportedRegimeError when a step of h that a closed wall reflected reaches this end
+    of the zone (``where`` names the boundary).
+    """
     if _carries_step(state, z.up, end):
         raise UnsupportedRegimeError(
             law=f"{where} (docs/model.md §3.3, §3.5)",
@@ -588,6 +591,9 @@ class _FarBoundary(Boundary):
         return Fired(self.arrival_kind, self.at, emitted, touched, gone=tuple(gone) + more_gone)
 
     def _emit(self, state, t, deficit, h):
+        """Emit into the zone the uphill segment through height h with this deficit; returns
+        ``(emitted, touched)`` as ``_emit_uphill``.
+        """
         emitted, more = _emit_uphill(state, self.zone, t, self.at, h, deficit, False)
         return emitted, [self, self.zone] + more
 
@@ -748,6 +754,7 @@ class InflowSchedule:
         self.at = None                       # the breakpoint of the current certificate
 
     def where(self, t):
+        """The place of the schedule's events: the wall, x = 0 (in the number type of t)."""
         return 0 * t
 
     def certificate(self, state, t):
@@ -768,6 +775,7 @@ class InflowSchedule:
         return None
 
     def can_fire(self, state, kind) -> bool:
+        """True for ``INFLOW_CHANGE``, the one kind the schedule fires."""
         return kind is K.INFLOW_CHANGE
 
     def fire(self, state, kind, t):

@@ -60,6 +60,9 @@ _SEEN: weakref.WeakKeyDictionary[Simulation, _Seen] = weakref.WeakKeyDictionary(
 
 
 class _Seen:
+    """What one check of a run saw: its time and event count, h, the zones' edges and the
+    boundaries' motions.
+    """
     __slots__ = ("time", "count", "h", "edges", "moving")
 
     def __init__(self, time, count, h, edges, moving):
@@ -67,6 +70,7 @@ class _Seen:
 
 
 def _fail(invariant, detail, t, x=None):
+    """Raise ``InvariantError`` for ``invariant`` at time t (and place x)."""
     raise InvariantError(invariant, detail, time=t, x=x)
 
 

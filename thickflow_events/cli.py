@@ -106,6 +106,7 @@ def _number_list(text: str) -> list[Number]:
 
 
 def _whole(text: str) -> int:
+    """argparse type: a whole number >= 1 (ArgumentTypeError otherwise)."""
     try:
         n = int(text.strip())
     except ValueError:
@@ -121,10 +122,12 @@ def _stall_list(text: str) -> list[int]:
 
 
 def _positive_int(text: str) -> int:
+    """argparse type of the counts (``--events``, ``--every`` ...): a whole number >= 1."""
     return _whole(text)
 
 
 def _rtol(text: str) -> float:
+    """argparse type of ``--rtol``: a finite relative tolerance >= 0."""
     try:
         value = float(text)
     except ValueError:
@@ -194,6 +197,7 @@ def _cli_text(message: str) -> str:
 
 
 def _show(value: Any) -> str:
+    """A value as the tables print it: ``p/q`` for a Fraction, ``repr`` for a float, ``-`` for None."""
     if value is None:
         return "-"
     if isinstance(value, Fraction):
@@ -202,6 +206,7 @@ def _show(value: Any) -> str:
 
 
 def _approx(value: Any) -> str:
+    """A value to 6 significant digits, ``-`` for None."""
     return "-" if value is None else f"{float(value):.6g}"
 
 
@@ -217,6 +222,7 @@ def _number_type_flags(parser: argparse.ArgumentParser, float_when: str = "any v
 
 
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
+    """The argument parser of ``thickflow`` and the parsers of its commands, by name."""
     from . import __version__
     p = argparse.ArgumentParser(prog="thickflow", description=(__doc__ or "").splitlines()[0],
                 epilog="Rationals are written 3/10; a number with a decimal point is a float.")
@@ -329,6 +335,9 @@ def _check_output(flag: str, path: str) -> None:
 
 
 def _check_input(flag: str, path: str) -> None:
+    """Check that an input file exists, is a file and can be read (CliError naming the flag and the
+    path).
+    """
     if not os.path.exists(path):
         raise CliError(f"argument {flag}: no such file: {path!r}; give the path of a checkpoint "
                        f"written with --checkpoint")
@@ -339,6 +348,7 @@ def _check_input(flag: str, path: str) -> None:
 
 
 def _umask() -> int:
+    """The process's umask (read without changing it), which the checkpoint files follow."""
     mask = os.umask(0)
     os.umask(mask)
     return mask
@@ -384,6 +394,9 @@ def _decide_exact(args: argparse.Namespace, names: Iterable[str]) -> bool:
 
 
 def _model(args: argparse.Namespace) -> ThickFlow:
+    """The ``ThickFlow`` of the flags ``--v``, ``--vu`` and ``--theta`` (the paper's values by
+    default), exact or float.
+    """
     from .model import ThickFlow
     exact = _decide_exact(args, [a for a, _, _ in _MODEL_FLAGS] + list(_SCENARIO_FLAGS))
     values = {}
@@ -461,6 +474,9 @@ class _Check:
         self.last: deque[tuple[int, Any, Any]] = deque(maxlen=SHOW)
 
     def add(self, m: int, measured: Any, formula: Any) -> None:
+        """Count one comparison of a measured value with the formula at stall m, and keep it if it
+        is among the rows shown.
+        """
         self.count += 1
         if self.exact:
             self.equal += measured == formula
@@ -477,9 +493,15 @@ class _Check:
 
     @property
     def agrees(self) -> bool:
+        """True when every value equals the formula (exact), or the worst relative difference is
+        within the tolerance (float).
+        """
         return self.equal == self.count if self.exact else self.worst <= self.rtol
 
     def verdict(self) -> str:
+        """The one-line verdict: how many are equal, or the worst relative difference against the
+        tolerance.
+        """
         if self.exact:
             return f"{self.equal} of {self.count} equal"
         where = f" at m = {self.worst_m}" if self.worst_m is not None else ""
@@ -487,9 +509,13 @@ class _Check:
                 f"{'agree' if self.agrees else 'DISAGREE'}")
 
     def rows(self) -> list[tuple[int, Any, Any]]:
+        """The rows kept to show: the first and the last comparisons."""
         return self.first + list(self.last)
 
     def report(self) -> dict[str, Any]:
+        """The check as a dict for the summary: what was measured, against what, the verdict and the
+        rows.
+        """
         out: dict[str, Any] = {"measured": self.what, "against": self.formula, "count": self.count,
                                "agree": self.agrees}
         if self.exact:
@@ -523,6 +549,9 @@ class _Paper:
         self.out_of_step = 0
 
     def add(self, ev: Event) -> None:
+        """Compare a stall event of the paper's problem with eqs. (8) and (12); events between
+        stalls are counted out of step.
+        """
         if ev.index % 2 == 0:                   # not where the paper's problem has its stalls
             self.out_of_step += 1
             return
@@ -538,15 +567,22 @@ class _Paper:
             self.slopes.add(m, ev.emitted, oracle.slope(m + 1))
 
     def checks(self) -> list[_Check]:
+        """The three checks: layer widths, stall positions, emitted slopes."""
         return [self.widths, self.positions, self.slopes]
 
 
 def _is_paper_problem(sim: Simulation) -> bool:
+    """True when the run is the paper's problem: a constant inflow onto an empty flat floor, no far
+    boundary.
+    """
     return (not sim.inflow.breakpoints and not sim.initial_pile.breakpoints and sim.initial_pile.constant_left == 0
             and sim.far is None and sim.r0() > 0)
 
 
 def _scenario_words(sim: Simulation) -> str:
+    """What makes the run another scenario than the paper's, in words (``a pile and a far
+    boundary``).
+    """
     parts = []
     if sim.initial_pile.breakpoints or sim.initial_pile.constant_left != 0:
         parts.append("a pile")
@@ -570,9 +606,11 @@ class _CsvOut:
         fh.write("n,kind,time,x,emitted,front_speed\n")
 
     def event(self, ev: Event) -> None:
+        """Write one event row."""
         self.events([ev])
 
     def events(self, batch: list[Event]) -> None:
+        """Write a batch of event rows at once."""
         # No cell needs quoting: kinds are identifiers and numbers print as 13/5 or 2.6 (format()
         # of a Fraction is its p/q, of a float its repr).
         self.write("".join([f"{e.index},{e.kind._value_},{e.time},{e.x},"
@@ -580,10 +618,14 @@ class _CsvOut:
                             f"{'' if e.front_speed is None else e.front_speed}\n" for e in batch]))
 
     def finish(self, summary: dict[str, Any], text: str) -> None:
+        """Nothing to add: a CSV export holds the events only."""
         pass
 
 
 def _jnum(value: Any) -> str:
+    """A number as a JSON value: a float as itself (null if not finite), an int bare, an exact
+    rational as ``"p/q"``.
+    """
     if value is None:
         return "null"
     if isinstance(value, float):
@@ -602,16 +644,19 @@ class _JsonOut:
         fh.write('{"events": [')
 
     def event(self, ev: Event) -> None:
+        """Write one event as a JSON object of the ``events`` list."""
         self.fh.write(f'{self.sep}{{"n": {ev.index}, "kind": "{ev.kind.value}", "time": {_jnum(ev.time)}, '
                       f'"x": {_jnum(ev.x)}, "emitted": {_jnum(ev.emitted)}, '
                       f'"front_speed": {_jnum(ev.front_speed)}}}')
         self.sep = ",\n "
 
     def events(self, batch: list[Event]) -> None:
+        """Write a batch of events."""
         for ev in batch:
             self.event(ev)
 
     def finish(self, summary: dict[str, Any], text: str) -> None:
+        """Close the ``events`` list and write the summary."""
         self.fh.write(f'\n],\n"summary": {json.dumps(_jsonable(summary), indent=1)}\n}}\n')
 
 
@@ -625,10 +670,12 @@ class _TableOut:
         self.count = 0
 
     def event(self, ev: Event) -> None:
+        """Keep an event: the first rows in ``head``, the last ones in ``tail``."""
         self.count += 1
         (self.head if len(self.head) < KEEP else self.tail).append(ev)
 
     def events(self, batch: list[Event]) -> None:
+        """Keep a batch of events, as ``event`` does for each."""
         room = KEEP - len(self.head)
         if room > 0:
             self.head.extend(batch[:room])
@@ -636,6 +683,7 @@ class _TableOut:
         self.count += len(batch)
 
     def finish(self, summary: dict[str, Any], text: str) -> None:
+        """Print the header text, the table (saying how many rows it leaves out) and the summary."""
         head = ("n", "kind", "time", "time ~", "x", "x ~", "emitted slope", "front speed")
         rows = self.head + list(self.tail)
         table = [head] + [
@@ -656,6 +704,9 @@ class _TableOut:
 
 
 def _jsonable(value: Any) -> Any:
+    """A summary value as JSON can hold it: exact rationals as ``"p/q"`` text, kinds by value,
+    non-finite floats as None.
+    """
     if value is None or isinstance(value, (bool, int, str)):
         return value
     if isinstance(value, float):
@@ -673,6 +724,9 @@ def _jsonable(value: Any) -> Any:
 
 def _summary(sim: Simulation, counts: dict[EventKind, int], first: int | None, paper: _Paper | None,
              rtol: float, stopped: str | None) -> dict[str, Any]:
+    """The summary of a run: events by kind, the time and the front now, the mass balance, and the
+    paper's checks when they apply.
+    """
     count = sum(counts.values())
     mass, outflow = sim.mass(), sim.outflow()
     fed = sim.initial_mass + sim.inflow_mass()
@@ -711,6 +765,7 @@ def _summary(sim: Simulation, counts: dict[EventKind, int], first: int | None, p
 
 
 def _render_check(check: dict[str, Any], exact: bool) -> list[str]:
+    """The lines of the summary for one check of the paper's laws."""
     lines = [f"    {check['measured']}, against {check['against']}: "]
     if exact:
         lines[0] += f"{check['equal']} of {check['count']} equal"
@@ -735,6 +790,7 @@ def _render_check(check: dict[str, Any], exact: bool) -> list[str]:
 
 
 def _render_summary(s: dict[str, Any]) -> str:
+    """The summary as the text the table format prints."""
     lines = ["", "summary"]
     if s["events"]:
         kinds = ", ".join(f"{k} {n}" for k, n in s["events_by_kind"].items())
@@ -794,6 +850,7 @@ class _Progress:
                         delay=0.5, mininterval=0.25, leave=False)
 
     def update(self, done: float, events: int) -> None:
+        """Move the bar to ``done`` (events or time) and show the event count."""
         if self.bar is not None:
             self.bar.update(done - self.done)
             self.done = done
@@ -801,6 +858,7 @@ class _Progress:
                 self.bar.set_postfix_str(f"{events} events", refresh=False)
 
     def close(self) -> None:
+        """Close the bar, if there is one."""
         if self.bar is not None:
             self.bar.close()
 
@@ -818,6 +876,7 @@ class _Interrupt:
         return self
 
     def _handle(self, signum: int, frame: Any) -> None:
+        """The SIGINT handler: remember the interrupt, which the loop acts on between two events."""
         self.hit = True
 
     def __exit__(self, *exc: Any) -> None:
@@ -826,12 +885,16 @@ class _Interrupt:
 
 
 def _open_output(path: str | None) -> IO[str]:
+    """The text file to write to: ``path``, or stdout for None."""
     if path is None:
         return sys.stdout
     return open(path, "w", encoding="utf-8", newline="")
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    """The ``run`` command: check the paths, build or resume the run, stream its events, print the
+    summary, write the checkpoints; the exit status.
+    """
     if args.every is not None and not args.checkpoint:
         raise CliError(f"argument --every: {args.every} events between checkpoints needs --checkpoint FILE "
                        f"(where to write them); add --checkpoint run.json or drop --every")
@@ -968,11 +1031,15 @@ _FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def _save_figure(fig: Any, path: str) -> None:
+    """Write a figure in the format its path's suffix names."""
     suffix = os.path.splitext(path)[1].lower()
     fig.savefig(path, format=suffix[1:], dpi=120 if suffix == ".png" else None)
 
 
 def _cmd_figure(args: argparse.Namespace) -> int:
+    """The ``figure`` command: check the flags, draw the figure asked for and save it; the exit
+    status.
+    """
     suffix = os.path.splitext(args.output)[1].lower()
     if suffix not in _FIGURE_SUFFIXES:
         raise CliError(f"argument -o/--output: {args.output!r} must end in .png, .svg or .pdf")
@@ -1083,6 +1150,9 @@ def _scenario_figure(args: argparse.Namespace) -> Any:
 
 
 def _scenario_kwargs(args: argparse.Namespace, model: ThickFlow, sim: Simulation) -> dict[str, Any]:
+    """The ``Simulation`` keyword arguments of the scenario flags (inflow or r0, pile, far
+    boundary).
+    """
     flow: dict[str, Any] = {}
     if args.inflow is not None:
         flow["inflow"] = [(_in_run(model, "--inflow", t), _in_run(model, "--inflow", q)) for t, q in args.inflow]
@@ -1096,6 +1166,9 @@ def _scenario_kwargs(args: argparse.Namespace, model: ThickFlow, sim: Simulation
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    """The ``sweep`` command: run the grid of the flags (in worker processes with ``--workers``) and
+    write the rows as CSV; the exit status.
+    """
     import importlib
     sweeping = importlib.import_module(".sweep", __package__)   # the module, not tfe.sweep
     grid = {"v": args.v, "v_u": args.vu, "theta_f": args.theta, "r0": args.r0, "stall": args.stall}

@@ -1219,6 +1219,7 @@ class Simulation:
         return out
 
     def _need_history(self, name):
+        """Raise ValueError when the run keeps no history (``name`` is the method that needs it)."""
         if self.history is None:
             raise ValueError(f"{name}() needs Simulation(..., history=True)")
 
@@ -1279,6 +1280,9 @@ class Simulation:
         return t
 
     def _x_arg(self, x):
+        """Bring a user place (a number or a numpy array) into the run's number type; ValueError for
+        x > 0 or left of the far boundary.
+        """
         far = self.far
         if isinstance(x, np.ndarray):
             if x.size and np.any(x > 0):

@@ -54,6 +54,7 @@ class UnsupportedRegimeError(RuntimeError):
         super().__init__(self._message())
 
     def _message(self) -> str:
+        """The message: the law, the time and the place when known, and the detail."""
         where = []
         if self.time is not None:
             where.append(f"t = {text(self.time)}")

@@ -147,6 +147,10 @@ class Family:
         return self._emit(-1, q, slope, value, t, x, offset)
 
     def _emit(self, end, q, slope, value, t, x, offset) -> bool:
+        """Add the segment of this slope through ``value`` at q at one end (a new break there, born
+        at (t, x)); False when it is the end segment already. A zero-width end segment is
+        replaced instead.
+        """
         seg = (slope, value - slope * q, offset)
         segs, brks = self.segments, self.breaks
         if segs[end][:2] == seg[:2]:
@@ -173,9 +177,11 @@ class Family:
         return True
 
     def _pop(self, end):
+        """Drop the segment at one end (0: the lower end, -1: the upper end)."""
         self.segments.popleft() if end == 0 else self.segments.pop()
 
     def _push(self, end, seg):
+        """Add a segment at one end (0: the lower end, -1: the upper end)."""
         self.segments.appendleft(seg) if end == 0 else self.segments.append(seg)
 
     def _close(self, end, t, x, absorbed=True):

@@ -41,6 +41,9 @@ VERSION = 2
 # --- writing ----------------------------------------------------------------------------------
 
 def _num(x):
+    """A number as a checkpoint holds it: a float as itself, an exact rational as ``"p/q"``, a
+    QuadraticSurd as ``"a+b*sqrt(d)"``.
+    """
     if isinstance(x, float):
         return x
     if isinstance(x, QuadraticSurd):
@@ -51,11 +54,15 @@ def _num(x):
 
 
 def _family(fam: Family) -> dict:
+    """A family of characteristics as JSON: its segments and its breaks."""
     return {"segments": [[_num(a), _num(b), _num(c)] for a, b, c in fam.segments],
             "breaks": [_num(q) for q in fam.breaks]}
 
 
 def _edge(b) -> dict:
+    """A zone's edge as JSON: its kind, its regime, and for a front or a tail its anchor, what lies
+    ahead and its trail.
+    """
     out = {"kind": b.path_kind}
     if b.regime is not None:
         out["regime"] = b.regime.value
@@ -142,6 +149,9 @@ def to_json(sim: Simulation) -> str:
 
 
 def _entry(state, when, kind, owner) -> dict:
+    """A queue entry as JSON: the time, the kind and the owner's name (and, for a detachment,
+    where).
+    """
     out = {"time": _num(when), "kind": kind.value, "owner": _owner_name(state, owner)}
     if kind is EventKind.DETACHMENT and not isinstance(owner.split_at, tuple):
         out["x"] = _num(owner.split_at)          # where, as the run computed it (float: to the bit)
@@ -171,6 +181,9 @@ class _Reader:
         self.rational = Fraction
 
     def num(self, value, field):
+        """Read a number of the run's type: an exact ``"p/q"`` (or ``"a+b*sqrt(d)"``) string, or a
+        finite float; ValueError naming the field.
+        """
         if self.mode == "exact":
             if not isinstance(value, str):
                 raise ValueError(f"checkpoint field {field} must be a rational written 'p/q' (got {value!r})")
@@ -187,10 +200,12 @@ class _Reader:
         return float(value)
 
     def opt(self, value, field):
+        """``num``, or None for null."""
         return None if value is None else self.num(value, field)
 
 
 def _get(obj, key, field, kind=None):
+    """``obj[key]``, checked to be there (and of type ``kind``); ValueError naming the field."""
     if not isinstance(obj, dict) or key not in obj:
         raise ValueError(f"checkpoint field {field} is missing")
     value = obj[key]
@@ -200,6 +215,7 @@ def _get(obj, key, field, kind=None):
 
 
 def _function(rd, obj, field):
+    """Read a PiecewiseLinear written as its points and its constant."""
     pts = _get(obj, "points", f"{field}.points", list)
     const = rd.num(_get(obj, "constant", f"{field}.constant"), f"{field}.constant")
     out = []
@@ -214,6 +230,9 @@ def _function(rd, obj, field):
 
 
 def _read_family(rd, obj, field, name, speed):
+    """Read a family of characteristics, checking its segments and breaks are in step and its breaks
+    ascending.
+    """
     fam = Family(name, speed)
     segs = _get(obj, "segments", f"{field}.segments", list)
     brks = _get(obj, "breaks", f"{field}.breaks", list)
@@ -259,6 +278,7 @@ def _read_edge(rd, obj, field, kinds, far):
 
 
 def _read_far(rd, obj, model):
+    """Read the far boundary (None for none), with an open edge's outflow so far."""
     if obj is None:
         return None
     kind = _get(obj, "kind", "far.kind", str)
@@ -448,6 +468,9 @@ def from_json(cls: type[Simulation], text: str) -> Simulation:
 
 
 def _owner(state, ref, field):
+    """The owner a queue entry names (``["inflow"]``, ``["wall"]`` or ``["zone", i, role]``);
+    ValueError otherwise.
+    """
     if ref == ["inflow"]:
         return state.schedule
     if ref == ["wall"]:

@@ -174,4 +174,5 @@ class ThickFlow:
 
 
 def _rebuild(v, v_u, theta_f, exact, backend="fractions"):
+    """Unpickle a ThickFlow."""
     return ThickFlow(v, v_u, theta_f, exact=exact, backend=backend)

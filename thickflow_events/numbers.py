@@ -241,6 +241,7 @@ def to_mode(value: Number, mode: str, name: str, rational: Any = Fraction) -> Va
 
 
 def _check_finite(value, name: str) -> None:
+    """Raise ValueError for a float that is NaN or infinite."""
     if isinstance(value, float) and (math.isnan(value) or math.isinf(value)):
         raise ValueError(f"{name} must be a finite number (got {value!r})")
 

@@ -33,10 +33,12 @@ __all__ = ["record", "OBSERVABLES", "to_frame", "read_events"]
 
 
 def _front(sim: Simulation) -> Any:
+    """The ``front`` observable."""
     return sim.front
 
 
 def _h_wall(sim: Simulation) -> Any:
+    """The ``h_wall`` observable: h at the wall."""
     return sim.h(sim.model.zero)
 
 
@@ -63,6 +65,9 @@ OBSERVABLES: dict[str, Callable[[Simulation], Any]] = {
 
 
 def _sampler(every: int, per_decade: int | None) -> Callable[[int], bool]:
+    """The rule of which event counts are sampled: every ``every``-th, or about ``per_decade`` per
+    decade.
+    """
     if per_decade is None:
         return lambda n: n % every == 0
     step = 10 ** (1 / per_decade)
@@ -191,12 +196,14 @@ _FRACTIONS = ("float", "object")
 
 
 def _check_fractions(fractions: str) -> None:
+    """Check the ``fractions`` argument: ``"float"`` or ``"object"``."""
     if fractions not in _FRACTIONS:
         raise ValueError(f"fractions must be 'float' (float64 columns) or 'object' (exact Fractions kept as "
                          f"Python objects) (got {fractions!r})")
 
 
 def _pandas() -> Any:
+    """Import pandas (ImportError saying how to install it)."""
     try:
         import pandas
     except ImportError:
@@ -205,6 +212,7 @@ def _pandas() -> Any:
 
 
 def _as_float(value: Any) -> float:
+    """A value as a float, NaN for None."""
     return math.nan if value is None else float(value)
 
 
@@ -263,6 +271,9 @@ def to_frame(data: Mapping[str, Any], *, fractions: str = "float") -> pandas.Dat
 
 
 def _cell(text: str, fractions: str) -> Any:
+    """A cell of an export as a number: a Fraction (``fractions="object"`` and no decimal point) or
+    a float; None or NaN when empty.
+    """
     if text in ("", None):
         return None if fractions == "object" else math.nan
     if fractions == "object" and "." not in text and "e" not in text.lower():

@@ -167,6 +167,7 @@ def polyline(f: PiecewiseLinear, a: Value, b: Value) -> tuple[list[Any], list[An
 
 
 def _need_history(sim, what):
+    """Raise ValueError when the run keeps no history (``what`` names what needs it)."""
     if getattr(sim, "history", None) is None:
         raise ValueError(f"{what} need the run's history: build the simulation with "
                          f"Simulation(model, r0=..., history=True)")
@@ -449,6 +450,7 @@ def _zone_slopes(sim):
 
 
 def _same(a, b, exact):
+    """Equal slopes: exactly in an exact run, within 1e-9 relative otherwise."""
     return a == b if exact else abs(a - b) <= 1e-9 * (1 + abs(a) + abs(b))
 
 
@@ -536,6 +538,9 @@ def _new_figure(figsize: tuple[float, float]) -> Figure:
 
 
 def _axes(ax: Any, figsize: tuple[float, float]) -> tuple[Figure, Any]:
+    """The figure and axes to draw on: the caller's ``ax`` and its figure, or a new figure of
+    ``figsize`` with one axes.
+    """
     require_matplotlib()
     if ax is not None:
         return ax.figure, ax
@@ -553,6 +558,7 @@ def _legend(ax, owned, gap=0.02):
 
 
 def _f(values):
+    """The values as floats (for matplotlib)."""
     return [float(v) for v in values]
 
 
@@ -765,6 +771,7 @@ def figure2(model: ThickFlow, r0: Number, periods: int = 4, *, ax: Axes | None =
 
 
 def _draw_profiles(ax, r, h, a, b, *, color_r="tab:blue", color_h="tab:brown", label=None):
+    """Draw h and r on [a, b] through their exact vertices."""
     hx, hy = polyline(h, a, b)
     rx, ry = polyline(r, a, b)
     ax.plot(_f(hx), _f(hy), color=color_h, linestyle="-", gid="h",

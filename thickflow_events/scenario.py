@@ -20,6 +20,7 @@ __all__ = ["pile_points", "inflow_function"]
 
 
 def _pair(item, name, i):
+    """Unpack a pair of an input list (ValueError naming ``name[i]`` otherwise)."""
     try:
         a, b = item
     except (TypeError, ValueError):

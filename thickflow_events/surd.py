@@ -256,6 +256,7 @@ class QuadraticSurd:
     __rmul__ = __mul__
 
     def _inverse(self):
+        """``1 / self``, through the conjugate."""
         norm = self.a * self.a - self.b * self.b * self.d      # never 0: sqrt(d) is irrational
         return QuadraticSurd(self.a / norm, -self.b / norm, self.d)
 

@@ -276,6 +276,7 @@ DEFAULT_OBSERVABLES = ("layer_width", "front", "wall_slope", "emitted_slope", "w
 # --- the grid -----------------------------------------------------------------------------------
 
 def _check_names(point: Iterable[str], where: str) -> None:
+    """Raise ValueError for a name that is neither a parameter nor ``stall``."""
     for name in point:
         if name not in PARAMETERS and name != "stall":
             raise ValueError(f"{where} has an unknown parameter {name!r}; "
@@ -362,6 +363,7 @@ def _observable_list(observables: Any) -> list[tuple[str, str | Observable]]:
 
 
 def _check_stall(stall: Any, where: str = "stall") -> int:
+    """A stall number as an int >= 1 (ValueError otherwise)."""
     if isinstance(stall, bool) or not isinstance(stall, numbers.Integral) or stall < 1:
         raise ValueError(f"{where} must be a whole number >= 1 (got {stall!r})")
     return int(stall)
@@ -559,6 +561,9 @@ def sweep(grid: Mapping[str, Any] | Iterable[Mapping[str, Any]], observables: An
 # --- output -----------------------------------------------------------------------------------------
 
 def _cell(value: Any) -> str:
+    """A value as a CSV cell: ``p/q`` for a Fraction, ``repr`` for a float, the value of an
+    EventKind, empty for None.
+    """
     if value is None:
         return ""
     if isinstance(value, Fraction):

@@ -97,6 +97,7 @@ def _number(x):
 
 
 def _ratio_param(ratio):
+    """The strategy of v / v_u: the default range, the strategy given, or the one value given."""
     if ratio is None:
         return _rationals(F(1, 20), 5, pivot=1, den=10)
     if isinstance(ratio, st.SearchStrategy):
@@ -517,6 +518,7 @@ class Scenario:
 
 
 def _replace(s: Scenario, **changes: Any) -> Scenario:
+    """A copy of the scenario with some fields changed."""
     from dataclasses import replace
     return replace(s, **changes)
 
