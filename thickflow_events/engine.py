@@ -334,7 +334,7 @@ class Simulation:
 
     @property
     def initial_mass(self) -> Value:
-        """The mass at t = 0 (what ``mass()`` is balanced against), above the far floor.
+        """The mass at t = 0 (what ``mass()`` is balanced against), measured as ``mass()`` is.
 
         Examples
         --------
@@ -371,7 +371,7 @@ class Simulation:
 
         Notes
         -----
-        Runtime complexity: O(n log n) in the number of queue entries.
+        Runtime complexity: O(n) in the number of queue entries.
 
         Examples
         --------
@@ -754,7 +754,8 @@ class Simulation:
 
         Notes
         -----
-        Runtime complexity: O(1) (amortised over the entries the queue has dropped).
+        Runtime complexity: amortised O(log n) in the number of queue entries (stale entries are
+        dropped on the way).
 
         Examples
         --------
@@ -968,7 +969,8 @@ class Simulation:
         return self.profiles()[1](self._x_arg(x))
 
     def mass(self) -> Value:
-        """Integral of r + h over x <= 0, measured above the initial pile's far floor.
+        """Integral of r + h over the pile: from the far boundary to the wall when there is one,
+        and on an endless floor above the height of the initial pile far left.
 
         Exact in exact mode. It balances: ``mass() + outflow() == initial_mass + inflow_mass()``.
 
