@@ -594,7 +594,7 @@ def test_slips_in_the_paper_are_listed():
 
 
 def test_module_imports_nothing_from_the_package():
-    """The oracle is independent: it imports only math, fractions, numbers (numpy allowed)."""
+    """The oracle is independent: it imports only math, fractions, numbers and typing (numpy allowed)."""
     tree = ast.parse(Path(analytic.__file__).read_text())
     imported = set()
     for node in ast.walk(tree):
@@ -603,7 +603,7 @@ def test_module_imports_nothing_from_the_package():
         elif isinstance(node, ast.ImportFrom):
             assert node.level == 0, "relative import in analytic.py"
             imported.add(node.module.split(".")[0])
-    assert imported <= {"__future__", "math", "fractions", "numbers", "numpy"}, imported
+    assert imported <= {"__future__", "math", "fractions", "numbers", "typing", "numpy"}, imported
 
 
 def test_doctests_pass():

@@ -57,9 +57,12 @@ from __future__ import annotations
 import math
 import numbers
 from fractions import Fraction
-from typing import Any
+from typing import Any, Union
 
-from .numbers import Number, Value
+# The number types of ``thickflow_events.numbers``, written here again: this module imports nothing
+# from the package.
+Number = Union[int, float, Fraction, numbers.Rational]
+Value = Any
 
 __all__ = ["PouringSolution", "SLIPS_IN_THE_PAPER", "FURTHER_SLIPS_IN_THE_PAPER"]
 

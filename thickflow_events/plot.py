@@ -902,7 +902,7 @@ def figure3(model: ThickFlow, r0: Number, periods: int = 6, *, ax: Axes | None =
         import numpy as np
 
         from .analytic import PouringSolution
-        sol = PouringSolution.from_model(model, r0)
+        sol = PouringSolution.from_model(model, r0)      # type: ignore[arg-type]  # it refuses a Decimal
         ts = np.linspace(t_end / 50, t_end, 200)
         ax.plot(ts, [1 - float(laws.relative_slope(model, sol.slope_deficit_asymptotic(float(t)))) for t in ts],
                 color="tab:green", linestyle=":", gid="eq13", label="eq. (13), long times (paper)")
