@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import math
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from . import laws
 from .checks import check_state
@@ -28,6 +29,9 @@ from .model import ThickFlow
 from .piecewise import PiecewiseLinear
 from .static import StaticProfile
 
+if TYPE_CHECKING:
+    from .engine import Simulation
+
 __all__ = ["FORMAT", "VERSION", "to_json", "from_json"]
 
 FORMAT = "thickflow_events.checkpoint"
@@ -37,6 +41,9 @@ VERSION = 2
 # --- writing ----------------------------------------------------------------------------------
 
 def _num(x):
+    """A number as a checkpoint holds it: a float as itself, an exact rational as ``"p/q"``, a
+    QuadraticSurd as ``"a+b*sqrt(d)"``.
+    """
     if isinstance(x, float):
         return x
     if isinstance(x, QuadraticSurd):
@@ -47,11 +54,15 @@ def _num(x):
 
 
 def _family(fam: Family) -> dict:
+    """A family of characteristics as JSON: its segments and its breaks."""
     return {"segments": [[_num(a), _num(b), _num(c)] for a, b, c in fam.segments],
             "breaks": [_num(q) for q in fam.breaks]}
 
 
 def _edge(b) -> dict:
+    """A zone's edge as JSON: its kind, its regime, and for a front or a tail its anchor, what lies
+    ahead and its trail.
+    """
     out = {"kind": b.path_kind}
     if b.regime is not None:
         out["regime"] = b.regime.value
@@ -64,9 +75,35 @@ def _edge(b) -> dict:
     return out
 
 
-def to_json(sim) -> str:
-    """The independent state of ``sim`` as a JSON string (see the module docstring). Runtime complexity: O(n).
+def to_json(sim: Simulation) -> str:
+    """The independent state of ``sim`` as a JSON string (see the module docstring).
 
+    ``sim.to_json()`` calls it.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run to save, at its current time. It is not changed (on the fast path of the paper's
+        configuration, reading the queue hands the run back to the general path, which gives
+        exactly the same events).
+
+    Returns
+    -------
+    str
+        The checkpoint, a JSON object with ``format``, ``version``, the model, the scenario, the
+        ground, the zones and the scheduled events.
+
+    Raises
+    ------
+    ValueError
+        The run keeps its history (``history=True``), which a checkpoint does not save.
+
+    Notes
+    -----
+    Runtime complexity: O(n) in the number of breaks and zones.
+
+    Examples
+    --------
     >>> from fractions import Fraction
     >>> import thickflow_events as tfe
     >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
@@ -114,6 +151,9 @@ def to_json(sim) -> str:
 
 
 def _entry(state, when, kind, owner) -> dict:
+    """A queue entry as JSON: the time, the kind and the owner's name (and, for a detachment,
+    where).
+    """
     out = {"time": _num(when), "kind": kind.value, "owner": _owner_name(state, owner)}
     if kind is EventKind.DETACHMENT and not isinstance(owner.split_at, tuple):
         out["x"] = _num(owner.split_at)          # where, as the run computed it (float: to the bit)
@@ -143,6 +183,9 @@ class _Reader:
         self.rational = Fraction
 
     def num(self, value, field):
+        """Read a number of the run's type: an exact ``"p/q"`` (or ``"a+b*sqrt(d)"``) string, or a
+        finite float; ValueError naming the field.
+        """
         if self.mode == "exact":
             if not isinstance(value, str):
                 raise ValueError(f"checkpoint field {field} must be a rational written 'p/q' (got {value!r})")
@@ -159,10 +202,12 @@ class _Reader:
         return float(value)
 
     def opt(self, value, field):
+        """``num``, or None for null."""
         return None if value is None else self.num(value, field)
 
 
 def _get(obj, key, field, kind=None):
+    """``obj[key]``, checked to be there (and of type ``kind``); ValueError naming the field."""
     if not isinstance(obj, dict) or key not in obj:
         raise ValueError(f"checkpoint field {field} is missing")
     value = obj[key]
@@ -172,6 +217,7 @@ def _get(obj, key, field, kind=None):
 
 
 def _function(rd, obj, field):
+    """Read a PiecewiseLinear written as its points and its constant."""
     pts = _get(obj, "points", f"{field}.points", list)
     const = rd.num(_get(obj, "constant", f"{field}.constant"), f"{field}.constant")
     out = []
@@ -186,6 +232,9 @@ def _function(rd, obj, field):
 
 
 def _read_family(rd, obj, field, name, speed):
+    """Read a family of characteristics, checking its segments and breaks are in step and its breaks
+    ascending.
+    """
     fam = Family(name, speed)
     segs = _get(obj, "segments", f"{field}.segments", list)
     brks = _get(obj, "breaks", f"{field}.breaks", list)
@@ -234,6 +283,7 @@ def _read_edge(rd, obj, field, kinds, far):
 
 
 def _read_far(rd, obj, model):
+    """Read the far boundary (None for none), with an open edge's outflow so far."""
     if obj is None:
         return None
     kind = _get(obj, "kind", "far.kind", str)
@@ -282,8 +332,48 @@ def _derive(sim, zones, field_of):
                 raise ValueError(f"checkpoint field {f}.{role}.trail: a front lays a trail only while it retreats")
 
 
-def from_json(cls, text: str):
-    """Rebuild a Simulation from ``to_json`` output; it continues with exactly the same events."""
+def from_json(cls: type[Simulation], text: str) -> Simulation:
+    """Rebuild a Simulation from ``to_json`` output; it continues with exactly the same events.
+
+    ``Simulation.from_json(text)`` calls it. Everything read is checked before the run resumes:
+    it never resumes a corrupt state.
+
+    Parameters
+    ----------
+    cls : type
+        ``Simulation`` (or a subclass), the class to build.
+    text : str
+        The checkpoint.
+
+    Returns
+    -------
+    Simulation
+        The run at the saved time, with the saved event count, options and scheduled events.
+
+    Raises
+    ------
+    ValueError
+        Not JSON, a wrong ``format`` or ``version``, a missing field, a value that is not a number
+        of the run's type, a state no law gives, a saved queue that is not what the state implies,
+        or a state that breaks an invariant (the message names the field).
+
+    Notes
+    -----
+    Runtime complexity: O(n log n) in the number of breaks (the invariants are checked).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import thickflow_events as tfe
+    >>> sim = tfe.Simulation(tfe.ThickFlow(Fraction(3, 10), 1, Fraction(1, 2)), r0=1)
+    >>> _ = sim.run_events(2)
+    >>> from_json(tfe.Simulation, sim.to_json()).event_count
+    2
+    >>> from_json(tfe.Simulation, '{"format": "other"}')
+    Traceback (most recent call last):
+    ...
+    ValueError: checkpoint field format must be 'thickflow_events.checkpoint' (got 'other')
+    """
     try:
         data = json.loads(text)
     except (TypeError, ValueError) as exc:
@@ -383,6 +473,9 @@ def from_json(cls, text: str):
 
 
 def _owner(state, ref, field):
+    """The owner a queue entry names (``["inflow"]``, ``["wall"]`` or ``["zone", i, role]``);
+    ValueError otherwise.
+    """
     if ref == ["inflow"]:
         return state.schedule
     if ref == ["wall"]:

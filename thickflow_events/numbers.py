@@ -19,14 +19,24 @@ import numbers as _abc
 import sys
 from decimal import Decimal
 from fractions import Fraction
+from typing import Any, Iterator, Union
 
-__all__ = ["EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root", "unlimited_digits", "text"]
+__all__ = ["Number", "Value", "EXACT", "FLOAT", "kind_of", "decide_mode", "to_mode", "positive", "nonnegative", "square_root", "unlimited_digits", "text"]
 
 EXACT = "exact"
 FLOAT = "float"
 
+Number = Union[int, float, Fraction, Decimal, _abc.Rational]
+"""A number a user passes in: an int, a Fraction (or any rational, such as ``gmpy2.mpq``), a
+Decimal, or a float. The run's model converts it (``ThickFlow.number``)."""
 
-def kind_of(value, name: str) -> str:
+Value = Any
+"""A number of a run, as the engine returns it: a Fraction (or ``gmpy2.mpq``) in an exact run,
+or a ``thickflow_events.surd.QuadraticSurd`` once a law needs a square root; a float in a float
+run. It is ``Any`` to a type checker, since these types share no common static type."""
+
+
+def kind_of(value: object, name: str) -> str:
     """Classify a user value as exact or float.
 
     Parameters
@@ -79,7 +89,7 @@ def _float_fix(value) -> str:
     return f"Fraction({repr(str(value))})"
 
 
-def decide_mode(named_values: dict, exact: bool | None = None) -> str:
+def decide_mode(named_values: dict[str, Any], exact: bool | None = None) -> str:
     """Decide a run's mode from its parameters.
 
     Parameters
@@ -137,7 +147,7 @@ def decide_mode(named_values: dict, exact: bool | None = None) -> str:
     return FLOAT
 
 
-def rational_type(backend: str | None):
+def rational_type(backend: str | None) -> Any:
     """The exact number type of a backend.
 
     Parameters
@@ -177,7 +187,7 @@ def rational_type(backend: str | None):
     raise ValueError(f"backend must be 'fractions' or 'gmpy2' (got {backend!r})")
 
 
-def to_mode(value, mode: str, name: str, rational=Fraction):
+def to_mode(value: Number, mode: str, name: str, rational: Any = Fraction) -> Value:
     """Convert a user value into a run's number type.
 
     Parameters
@@ -225,16 +235,18 @@ def to_mode(value, mode: str, name: str, rational=Fraction):
             return rational(int(value))
         if isinstance(value, Decimal):
             value = Fraction(value)
-        return rational(value) if rational is Fraction else rational(int(value.numerator), int(value.denominator))
+        return rational(value) if rational is Fraction else rational(int(value.numerator),   # type: ignore[union-attr]
+                                                                     int(value.denominator))  # type: ignore[union-attr]
     return float(value)
 
 
 def _check_finite(value, name: str) -> None:
+    """Raise ValueError for a float that is NaN or infinite."""
     if isinstance(value, float) and (math.isnan(value) or math.isinf(value)):
         raise ValueError(f"{name} must be a finite number (got {value!r})")
 
 
-def positive(value, name: str) -> None:
+def positive(value: Value, name: str) -> None:
     """Check that a value is a finite number > 0.
 
     Parameters
@@ -266,7 +278,7 @@ def positive(value, name: str) -> None:
         raise ValueError(f"{name} must be a positive number (got {value!r})")
 
 
-def nonnegative(value, name: str) -> None:
+def nonnegative(value: Value, name: str) -> None:
     """Check that a value is a finite number >= 0.
 
     Parameters
@@ -298,7 +310,7 @@ def nonnegative(value, name: str) -> None:
         raise ValueError(f"{name} must be a number >= 0 (got {value!r})")
 
 
-def square_root(value):
+def square_root(value: Value) -> Value | None:
     """The square root of ``value >= 0`` in its own number type, or None when it has none there.
 
     Parameters
@@ -335,7 +347,7 @@ def square_root(value):
 
 
 @contextlib.contextmanager
-def unlimited_digits():
+def unlimited_digits() -> Iterator[None]:
     """Within this block ints of any length convert to and from text.
 
     An exact run's numbers can outgrow the 4300 digits Python converts by default; checkpoints and
@@ -364,7 +376,7 @@ def unlimited_digits():
         sys.set_int_max_str_digits(old)
 
 
-def text(value) -> str:
+def text(value: object) -> str:
     """``str(value)``, in full however many digits an exact number has.
 
     Parameters
