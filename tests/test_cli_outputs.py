@@ -196,20 +196,22 @@ def test_ctrl_c_writes_a_last_checkpoint_and_exits_130(tmp_path):
 
 @pytest.mark.parametrize("fmt", ["csv", "json", "table"])
 def test_a_refusal_mid_run_keeps_the_events_so_far(capsys, tmp_path, fmt):
-    """A run the engine refuses after 5 events exits 3 with one line; the output holds those 5
-    events (json stays valid and says why it stopped)."""
+    """A run the engine refuses after 2 events (a second ramp up from 0 would need a second square
+    root in exact mode) exits 3 with one line; the output holds those 2 events (json stays valid
+    and says why it stopped)."""
     path = tmp_path / f"out.{fmt}"
-    code, err = fails(capsys, "run", "--inflow", "0:1,10:1,11:0", "--far", "wall:-2", "--events", "50",
+    code, err = fails(capsys, "run", "--inflow", "0:0,1:1,2:1,3:0,4:1", "--events", "50",
                       "--format", fmt, "-o", str(path))
-    assert code == 3 and len(err.splitlines()) == 1 and err.startswith("thickflow run: unsupported: front")
+    assert code == 3 and len(err.splitlines()) == 1 and err.startswith("thickflow run: unsupported: birth")
+    assert "float mode" in err
     text = path.read_text()
     if fmt == "csv":
-        assert [row.split(",")[0] for row in text.splitlines()] == ["n", "1", "2", "3", "4", "5"]
+        assert [row.split(",")[0] for row in text.splitlines()] == ["n", "1", "2"]
     elif fmt == "json":
         data = json.loads(text)
-        assert [e["n"] for e in data["events"]] == [1, 2, 3, 4, 5] and data["summary"]["stopped"].startswith("unsupported")
+        assert [e["n"] for e in data["events"]] == [1, 2] and data["summary"]["stopped"].startswith("unsupported")
     else:
-        assert "stopped after 5 events: unsupported: front" in text and "pouring_stopped" in text
+        assert "stopped after 2 events: unsupported: birth" in text and "inflow_change" in text
 
 
 # --- file errors ------------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """Grains stopped by a rise of the static ground (docs/model.md §3.2, §3.3), exact and against the grid.
 
-Three laws, each checked exactly in rationals on the engine and against the independent grid
+Four laws, each checked exactly in rationals on the engine and against the independent grid
 solver (tests/grid_solver.py, which knows no boundary law: the cliff is only an initial h with a
 jump), with convergence over three resolutions and a negative control:
 
@@ -12,7 +12,9 @@ jump), with convergence over three resolutions and a negative control:
   height H behind, climbing at v_u;
 - **a step of h that reaches a tail.** The step stops there: the tail's jump r- loses the step's
   jump of r, and the ground it lays keeps the step as a cliff. A closed cell whose pouring stops
-  freezes completely against its wall, with that cliff in its deposit.
+  freezes completely against its wall, with that cliff in its deposit;
+- **a step of h that climbs with a zone's lower edge.** When r reaches 0 just below a step while
+  R_x < k theta_f there, the part above carries the step up at v_u, laying the ground R/k.
 
 All with the paper's parameters v = 3/10, v_u = 1, theta_f = 1/2 and r0 = 1.
 """
@@ -39,12 +41,33 @@ TALL = [(-10, F(1, 2)), (-3, F(1, 2)), (-3, 0), (0, 0)]
 LOW = [(-10, F(1, 5)), (-1, F(1, 5)), (-1, 0), (0, 0)]
 #: a closed cell of length 2 whose pouring stops at t = 9
 CELL_STOP = [(0, 1), (9, 1), (9, 0)]
+#: the same cell poured at r0 = 2, ramped down to 0 from t = 2 to 5
+CELL_RAMP = [(0, 2), (2, 2), (5, 0)]
+#: the same cell, r0 ramped down from 1 to 0 over [0, 10]
+CELL_FALL = [(0, 1), (10, 0)]
 
 SCENARIOS = {
     "tall": dict(pile=TALL, r0=1, L=10, far="floor", times=(F(11), F(14), F(16), F(20), F(30))),
     "low": dict(pile=LOW, r0=1, L=10, far="floor", times=(F(3), F(4), F(8), F(16), F(25))),
     "cell": dict(inflow=CELL_STOP, L=2, far="closed_wall", times=(F(12), F(31, 2), F(20))),
+    "climb": dict(inflow=CELL_RAMP, L=2, far="closed_wall", times=(F(7), F(37, 5), F(38, 5), F(8), F(12))),
+    "wall": dict(inflow=CELL_FALL, L=2, far="closed_wall", times=(F(6), F(15, 2), F(17, 2), F(19, 2), F(12), F(20))),
 }
+
+
+def r0_of(schedule):
+    """r0(t) of a piecewise-linear schedule [(t0, q0), (t1, q1), ...] (a repeated t is a jump)."""
+    pts = [(float(t), float(q)) for t, q in schedule]
+
+    def r0(t):
+        q = pts[0][1]
+        for (ta, qa), (tb, qb) in zip(pts, pts[1:]):
+            if ta <= t < tb:
+                return qa + (qb - qa) * (t - ta) / (tb - ta)
+            if t >= tb:
+                q = qb
+        return q
+    return r0
 
 
 def _kwargs(name):
@@ -76,8 +99,7 @@ def grid(name, n):
     else:
         h0 = None
     if "inflow" in s:
-        stop = float(s["inflow"][-1][0])
-        inflow = lambda t: 1.0 if t < stop else 0.0                       # noqa: E731
+        inflow = r0_of(s["inflow"])
     else:
         inflow = float(s["r0"])
     g = GridSolver(float(V), float(VU), float(THETA), L=float(s["L"]), n_cells=n, far=s["far"],
@@ -100,7 +122,7 @@ def grid_errors(name, snaps):
 
 
 #: the finest L1 errors of h and r (summed over the times) allowed at dx = L/1600
-TOL = {"tall": (0.3, 0.3), "low": (0.3, 0.35), "cell": (0.16, 0.04)}
+TOL = {"tall": (0.3, 0.3), "low": (0.3, 0.35), "cell": (0.16, 0.04), "climb": (0.5, 0.22), "wall": (0.15, 0.12)}
 #: each halving of dx must cut the error to this share or less: the scheme's dx^(1/2) near jumps
 #: gives 0.72-0.78 here, while a wrong law's error, which tends to the distance between the two
 #: solutions, falls more slowly (0.85 for a foot that holds too long) or not at all
@@ -146,7 +168,7 @@ def test_a_jump_that_overtops_a_cliff_goes_on_and_leaves_a_step_of_its_height():
     with r- less k/5, and a step of h of height 1/5 climbs from -1 at v_u, carrying a jump k/5 of r."""
     sim, events, snaps = engine("low", check=True)
     t0 = F(10, 3)
-    assert (events[0].kind.value, events[0].time, events[0].x) == ("front_at_static_break", t0, -1)
+    assert (events[0].kind.value, events[0].time, events[0].x) == ("front_at_cliff", t0, -1)
     r, h = snaps[F(4)]
     xs = -1 + VU * (F(4) - t0)
     assert h.left(xs) - h.right(xs) == F(1, 5), "the step of h, higher on its downhill side"
@@ -191,7 +213,70 @@ def test_a_step_reaching_a_tail_agrees_with_the_grid():
     assert_converges(er, TOL["cell"][1], "step meets a tail: L1 of r summed over t = 12, 15.5, 20", fall=FALL_HERE)
 
 
+# --- a step of h that climbs with a zone's lower edge -------------------------------------------
+
+def test_a_step_climbs_with_the_edge_of_the_part_above_a_detachment_and_the_cell_freezes():
+    """In the cell poured at r0 = 2 and ramped down to 0 from t = 2 to 5, r reaches 0 just below
+    the reflected step at 6328/879 while R_x < k theta_f there. The part above carries the step up
+    the pile: its lower edge rides the uphill family at exactly v_u, r jumps from r- > 0 to 0 and h
+    up by r-/k across it, and it lays ground no steeper than theta_f; its tail meets it at
+    6760/879 and the cell freezes, holding every grain poured."""
+    sim, events, snaps = engine("climb", check=True)
+    kinds = [(e.kind.value, e.time) for e in events]
+    assert kinds[3] == ("detachment", F(6328, 879))
+    det = events[3]
+    r, h = snaps[F(37, 5)]
+    x = det.x + VU * (F(37, 5) - det.time)                 # the climbing edge, at v_u
+    r_minus = r.right(x)
+    assert r.left(x) == 0 < r_minus and h.left(x) - h.right(x) == r_minus / K
+    assert kinds[4] == ("zone_frozen", F(6760, 879)) and events[4].x == det.x + VU * (events[4].time - det.time)
+    assert kinds[-1][0] == "zone_frozen" and sim.zones() == [] and sim.next_event_time() is None
+    r, h = snaps[F(12)]
+    laid = [(xa, ya, xb, yb) for (xa, _, ya), (xb, yb, _) in zip(h.points, h.points[1:])
+            if det.x <= xa and xb <= events[4].x]
+    assert laid and all((yb - ya) / (xb - xa) <= THETA for xa, ya, xb, yb in laid)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass() == V * (2 * 2 + 3)
+
+
+def test_a_step_climbing_with_an_edge_agrees_with_the_grid():
+    _, _, snaps = engine("climb")
+    eh, er = grid_errors("climb", snaps)
+    print(f"\nstep climbing with an edge: L1 h {eh}, r {er}")
+    assert_converges(eh, TOL["climb"][0], "climbing step: L1 of h summed over t = 7 .. 12", fall=FALL_HERE)
+    assert_converges(er, TOL["climb"][1], "climbing step: L1 of r summed over t = 7 .. 12", fall=FALL_HERE)
+
+
+def test_a_jump_that_a_closed_wall_cannot_hold_leaves_it_with_a_climbing_step_and_the_pour_restarts():
+    """r0 = 1 - t/10 in the cell: the regime-A front reaches the wall at 20/3 while R_x < k theta_f,
+    so the wall cannot hold r = 0: the zone leaves it at once carrying the reflected step, its lower
+    edge climbing at v_u on the ground R/k; at 26/3 that edge reaches the inflow wall, where the
+    pouring (r0 = 2/15) starts a new zone on that ground; it stops at t = 10 and the cell freezes."""
+    sim, events, snaps = engine("wall", check=True)
+    seen = [(e.kind.value, e.time, e.x) for e in events]
+    assert seen[:3] == [("front_at_closed_wall", F(20, 3), -2), ("zone_frozen", F(26, 3), 0),
+                        ("pouring_stopped", F(10), 0)]
+    r, h = snaps[F(15, 2)]
+    x = -2 + VU * (F(15, 2) - F(20, 3))
+    assert r.left(x) == 0 < r.right(x) and h.left(x) - h.right(x) == r.right(x) / K
+    r, h = snaps[F(17, 2)]
+    assert r(F(-1, 100)) > 0 and r(F(-1)) == 0, "only a thin zone is left near the inflow wall"
+    r, h = snaps[F(20)]
+    assert sim.zones() == [] and r.max() == 0 and seen[-1][0] == "zone_frozen"
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass() == V * 5
+
+
+def test_a_closed_wall_left_with_a_climbing_step_agrees_with_the_grid():
+    _, _, snaps = engine("wall")
+    eh, er = grid_errors("wall", snaps)
+    print(f"\nclosed wall left with a climbing step: L1 h {eh}, r {er}")
+    assert_converges(eh, TOL["wall"][0], "closed wall left climbing: L1 of h summed over t = 6 .. 20", fall=FALL_HERE)
+    assert_converges(er, TOL["wall"][1], "closed wall left climbing: L1 of r summed over t = 6 .. 20", fall=FALL_HERE)
+
+
 # --- negative controls: a wrong variant of each law fails its comparison ---------------------------
+
+def _ground_at_repose(model, excess):
+    return model.theta_f
 
 def _slow_rise(model, deficit):
     return model.v_u * deficit / 2
@@ -209,6 +294,8 @@ def _ignore_step(self, state, t, x):
     ("tall", (laws, "height_rate"), _slow_rise),                      # the foot holds too long
     ("low", (boundaries, "_overtops"), _never_overtops),              # a jump stopped in full
     ("cell", (boundaries.Tail, "_meet_step"), _ignore_step),           # the step smoothed away
+    ("climb", (laws, "climbing_step_trail_slope"), _ground_at_repose),  # ground laid at theta_f
+    ("wall", (laws, "climbing_step_trail_slope"), _ground_at_repose),
 ])
 def test_a_wrong_law_at_a_rise_of_the_ground_fails_the_comparison(monkeypatch, name, target, wrong):
     monkeypatch.setattr(*target, wrong)

@@ -35,12 +35,20 @@ CLOSED_CELLS = [
 
 
 @pytest.mark.parametrize("inflow,until,when", CLOSED_CELLS)
-def test_a_jump_reaching_a_closed_wall_that_cannot_hold_is_refused_not_looped(inflow, until, when):
-    """A regime-A front that reaches a closed wall while R_x < k theta_f is refused at that instant, by name."""
-    sim = tfe.Simulation(PAPER, inflow=inflow, far=tfe.ClosedWall(at=-2))
-    with no_hang(), pytest.raises(tfe.UnsupportedRegimeError) as info:
+def test_a_jump_reaching_a_closed_wall_that_cannot_hold_leaves_it_carrying_the_step(inflow, until, when):
+    """A regime-A front that reaches a closed wall while R_x < k theta_f: the zone leaves the wall
+    at once, its lower edge carrying the reflected step up at v_u (docs/model.md §3.2, §3.5); the
+    run goes on, with the mass balance exact and every invariant kept, and never loops."""
+    sim = tfe.Simulation(PAPER, inflow=inflow, far=tfe.ClosedWall(at=-2), check=True)
+    with no_hang():
+        arrival = sim.step()
+        while arrival.time < when:
+            arrival = sim.step()
+        assert arrival.time == when and arrival.kind.value in ("front_at_closed_wall", "downhill_at_closed_wall")
+        assert type(sim.state.zones[0].lower).__name__ == "ClimbingStep"
+        assert sim.state.zones[0].lower.speed == PAPER.v_u
         sim.run_until(until)
-    assert info.value.time == when and info.value.x == -2 and "closed wall" in info.value.law
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
 
 
 @pytest.mark.parametrize("kwargs,when", [
@@ -49,15 +57,17 @@ def test_a_jump_reaching_a_closed_wall_that_cannot_hold_is_refused_not_looped(in
           pile=[(F(-1, 250), F(818, 25)), (F(-3, 2500), 33), (0, F(159, 5))], far=tfe.ClosedWall(at=F(-1, 250))),
      F(199, 75)),
 ])
-def test_a_detachment_on_a_reflected_step_while_r_falls_is_refused_not_looped(kwargs, when):
+def test_a_detachment_on_a_reflected_step_while_r_falls_splits_once_and_goes_on(kwargs, when):
     """r reaching 0 below a step of h that a closed wall reflected, while R_x < k theta_f there,
-    would leave the part above on the ground laid below, filled exactly to its top with the step
-    climbing along: that is refused once, by name, not split and frozen forever."""
+    splits the zone once: the part above carries the step up the pile (docs/model.md §3.2, §3.4),
+    not split and frozen forever at one instant."""
     model = kwargs.pop("model")
-    sim = tfe.Simulation(model, **kwargs)
-    with no_hang(), pytest.raises(tfe.UnsupportedRegimeError) as info:
-        sim.run_until(when + 1)
-    assert info.value.time == when and "front" in info.value.law and "exactly to its top" in str(info.value)
+    sim = tfe.Simulation(model, check=True, **kwargs)
+    with no_hang():
+        events = list(sim.events())
+    split = [e for e in events if e.kind.value == "detachment"]
+    assert [e.time for e in split] == [when]
+    assert sim.zones() == [] and sim.mass() == sim.initial_mass + sim.inflow_mass()
 
 
 def test_a_lack_of_progress_is_an_error_naming_the_kinds(monkeypatch):

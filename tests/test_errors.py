@@ -133,5 +133,6 @@ def test_event_kinds_have_a_fixed_tie_order():
              EventKind.DOWNHILL_AT_FRONT, EventKind.UPHILL_AT_FRONT, EventKind.FRONT_AT_STATIC_BREAK,
              EventKind.FRONT_A_TO_B, EventKind.FRONT_AT_EDGE, EventKind.FRONT_AT_CLOSED_WALL,
              EventKind.DOWNHILL_AT_EDGE, EventKind.DOWNHILL_AT_CLOSED_WALL, EventKind.FRONT_AT_CLIFF,
-             EventKind.DOWNHILL_AT_CLIFF, EventKind.CLIFF_FILLED, EventKind.STEADY_STATE]
+             EventKind.DOWNHILL_AT_CLIFF, EventKind.CLIFF_FILLED, EventKind.DOWNHILL_AT_STEP,
+             EventKind.STEP_SPENT, EventKind.STEADY_STATE]
     assert [k.rank for k in order] == list(range(len(order))) and len(EventKind) == len(order)

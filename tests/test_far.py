@@ -104,13 +104,16 @@ def test_closed_cell_stop_freezes_against_the_wall():
     assert sim.mass() == PAPER.v * 40 and sim.outflow() == 0
 
 
-def test_a_step_that_would_climb_with_a_front_is_unsupported_with_time_place_and_law():
-    """r falling to 0 below a reflected step while R_x < k theta_f raises UnsupportedRegimeError
-    naming the law, the time and the place (the wall, where the lowest zone stands)."""
-    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (10, 1), (11, 0)], far=tfe.ClosedWall(at=-2))
-    with pytest.raises(tfe.UnsupportedRegimeError) as info:
-        list(sim.events())
-    assert "§3.2" in info.value.law and info.value.time == F(3620, 231) and info.value.x == -2
+def test_a_closed_cell_whose_pouring_ramps_down_to_0_freezes_against_its_wall():
+    """Pouring ramped down to 0 over [10, 11]: r falls to 0 just below the reflected step while
+    R_x < k theta_f, the part above carries the step up (docs/model.md §3.2), both parts freeze,
+    and the cell holds every grain poured, exactly."""
+    sim = tfe.Simulation(PAPER, inflow=[(0, 1), (10, 1), (11, 0)], far=tfe.ClosedWall(at=-2), check=True)
+    events = list(sim.events())
+    kinds = [e.kind.value for e in events]
+    assert kinds[-3:] == ["detachment", "zone_frozen", "zone_frozen"] and events[-3].time == F(3620, 231)
+    assert sim.zones() == [] and sim.next_event_time() is None
+    assert sim.mass() == sim.inflow_mass() == PAPER.v * (10 + F(1, 2))
 
 
 @pytest.mark.parametrize("far,word", [

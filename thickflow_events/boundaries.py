@@ -29,6 +29,8 @@ kind                       owner                 what happens
 ``front_at_cliff``         ``Front``             a front reaches the foot of a cliff (3.2)
 ``downhill_at_cliff``      ``CliffFoot``         a downhill break reaches a cliff's foot (3.2)
 ``cliff_filled``           ``CliffFoot``         the deposit reaches the cliff's top (3.2)
+``downhill_at_step``       ``ClimbingStep``      a downhill break reaches an edge carrying a step (3.2)
+``step_spent``             ``ClimbingStep``      the step such an edge carries is spent, r- = 0 (3.2)
 =========================  ====================  ================================================
 
 ``fire(state, kind, t)`` returns a ``Fired`` record naming the owners whose certificates may have
@@ -58,7 +60,7 @@ from .events import EventKind, Fired, Regime
 from .kinematics import anchored, decay_time, meeting_time
 
 __all__ = ["Boundary", "InflowWall", "Front", "Tail", "OpenEdgeBoundary", "ClosedWallBoundary",
-           "CliffFoot", "InflowSchedule"]
+           "CliffFoot", "ClimbingStep", "InflowSchedule", "land_on_ground"]
 
 K = EventKind
 
@@ -163,6 +165,33 @@ def _overtops(state, z, x, t, top):
     return top - h_full <= state.r_slack(h_full, t)
 
 
+def land_on_ground(state, z, x, t, top, old=None):
+    """The zone's lower end at x faces static ground standing at ``top``, above the zone's surface
+    there (a cliff, docs/model.md §3.2): give the zone the lower edge the laws give, replacing
+    ``old``, and settle it. The grains stopped there would stand at R/k: below the top, the zone
+    stops at the cliff's foot (``CliffFoot``); at it exactly while R_x <= k theta_f, the edge carries
+    a step of h up the pile (``ClimbingStep``); else a front goes on over the top, leaving a step.
+    Returns ``(emitted, touched, gone)``."""
+    m = state.model
+    gone = () if old is None else (old,)
+    if old is not None:
+        state.paths.close(old, t)
+    if not _overtops(state, z, x, t, top):
+        fired = CliffFoot(x, top, m.zero).receive(state, z, t, gone=gone)
+        return fired.emitted, list(fired.touched), fired.gone
+    r_over = laws.rolling_thickness(m, z.R_at(m, x, t, 0), top)
+    E = z.down.offset(0)
+    if not state.policy.positive(r_over, "r", top) and not laws.front_advances(m, E):
+        step = ClimbingStep(x, t, laws.uphill_speed(m), state.paths.track)
+        step.trail = (x, top, laws.climbing_step_trail_slope(m, E))
+        z.set_lower(step)
+        return None, [step, z], gone
+    front = Front(Regime.B, x, t, m.zero, state.paths.track)
+    z.set_lower(front)
+    emitted, touched = front.settle(state, t)
+    return emitted, touched, gone
+
+
 def _carries_step(state, up, end):
     """True when the uphill break at this end of the family is a step in h (a jump of w)."""
     if not up.breaks:
@@ -170,16 +199,6 @@ def _carries_step(state, up, end):
     i = 0 if end == 0 else len(up.breaks) - 1
     jump = up.jump(i)
     return state.policy.positive(abs(jump), "r", up.value(i, up.breaks[i]))
-
-
-def _refuse_step(state, z, end, where):
-    """Raise UnsupportedRegimeError when a step of h that a closed wall reflected reaches this end
-    of the zone (``where`` names the boundary).
-    """
-    if _carries_step(state, z.up, end):
-        raise UnsupportedRegimeError(
-            law=f"{where} (docs/model.md §3.3, §3.5)",
-            detail="a step in h reflected by the closed wall reaches it; the laws cover continuous h there")
 
 
 class Boundary:
@@ -200,6 +219,9 @@ class Boundary:
     regime = None
     #: whether its zone can reach a steady state against it (the open edge)
     has_steady_state = False
+    #: whether, as a lower edge, it can reach the inflow wall while the wall pours: it lays static
+    #: ground as it goes, on which the pouring then starts a new zone (docs/model.md §3.2)
+    lays_ground_to_the_wall = False
 
     def __init__(self, x0, t0, speed, track: bool = False):
         self.zone = None
@@ -301,7 +323,7 @@ class InflowWall(Boundary):
 
     def refuse_freezing(self, state, t) -> None:
         r0 = state.inflow.right(t)
-        if state.policy.positive(r0, "r"):
+        if state.policy.positive(r0, "r") and not self.zone.lower.lays_ground_to_the_wall:
             raise UnsupportedRegimeError(law="zone at the inflow wall (docs/model.md §3.1)",
                                          detail=f"a front reached the wall while r0 = {r0} > 0")
 
@@ -392,14 +414,16 @@ class Front(Boundary):
         return emitted, touched + more
 
     def cliff_top(self, state, t, x):
-        """The top of the cliff whose foot the front has reached at x, or None: None also when the
-        front's jump of r fills the cliff to its top at once (it then goes on over it)."""
+        """The top of the cliff whose foot the front stands at (at x), or None: the static ground
+        ahead, when it stands above the zone's surface."""
         z = self.zone
         g_val, _, _ = state.static_ahead(state.below(z), x)
         h = z.h_at(state.model, x, t, 0)
-        if g_val - h <= state.r_slack(h, t) or _overtops(state, z, x, t, g_val):
-            return None
-        return g_val
+        return g_val if g_val - h > state.r_slack(h, t) else None
+
+    def law_trail_slope(self, state, t):
+        """The slope of the ground it lays while it retreats, by its law (docs/model.md §3.2)."""
+        return laws.frozen_slope(state.model, self.zone.up.slope(0), self.speed)
 
     def law_speed(self, state, t):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``;
@@ -470,7 +494,14 @@ class Front(Boundary):
         if kind is K.DOWNHILL_AT_FRONT:
             z.down.absorb_lower(t, x)
         elif kind is K.UPHILL_AT_FRONT:
-            _refuse_step(state, z, 0, "retreating front")
+            if _carries_step(state, z.up, 0):
+                # it overtakes a step of h: the ground it laid stands above the zone beyond the step
+                top = self.trail_height(x)
+                state.commit_trail(self, x, top, t)
+                self.trail = None
+                z.up.absorb_lower(t, x)
+                emitted, touched, gone = land_on_ground(state, z, x, t, top, self)
+                return Fired(kind, x, emitted, touched + [z.upper], gone=gone)
             z.up.absorb_lower(t, x)
         elif kind is K.FRONT_A_TO_B:
             self.regime = Regime.B
@@ -482,9 +513,9 @@ class Front(Boundary):
                 self._snap_to_break(state, t)
                 x = self.x(t)
             top = self.cliff_top(state, t, x)
-            if top is not None:                                    # it stops at the foot of a cliff
-                state.paths.close(self, t)
-                return CliffFoot(x, top, state.model.zero).receive(state, z, t, gone=(self,))
+            if top is not None:                                    # it reaches a cliff
+                emitted, touched, gone = land_on_ground(state, z, x, t, top, self)
+                return Fired(K.FRONT_AT_CLIFF, x, emitted, touched, gone=gone)
         emitted, touched = self.settle(state, t)
         if kind is K.DOWNHILL_AT_FRONT or kind is K.UPHILL_AT_FRONT:
             touched.append(z.upper)               # it may have read the break just absorbed
@@ -571,6 +602,10 @@ class Tail(Boundary):
     def _on_lower_edge(self, state, x, t) -> bool:
         """True when the tail at x stands on its zone's lower edge (the zone has no width left)."""
         return state.policy.same(x, self.zone.lower.x(t), "x")
+
+    def law_trail_slope(self, state, t):
+        """The slope of the ground it lays, by its law (docs/model.md §3.3)."""
+        return laws.frozen_slope(state.model, self.zone.up.slope(-1), self.speed)
 
     def law_speed(self, state, t):
         """The speed the laws give this tail now, from its regime and its zone's slopes; on its
@@ -785,16 +820,17 @@ class ClosedWallBoundary(_FarBoundary):
         R, R_x, E = z.R_at(m, self.at, t, 0), z.down.slope(0), z.down.offset(0)
         if not laws.closed_wall_holds(m, E):
             _, h, _, _, r = z.edge_state(m, 0, t)
-            if state.policy.positive(r, "r", h):
-                raise UnsupportedRegimeError(
-                    law=self.law, x=self.at,
-                    detail=f"a jump r- = {r} arrives while R_x = {R_x} < k theta_f: the step it reflects "
-                           f"would leave the wall as a retreating front carrying a jump of h, which the "
-                           f"laws do not cover")
-            front = Front(Regime.B, self.at, t, m.zero, state.paths.track)
-            z.set_lower(front)
             state.paths.close(self, t)
             self.zone = None
+            if state.policy.positive(r, "r", h):
+                # a jump arrives: the step it reflects leaves the wall with the zone's edge, which
+                # lays the ground R/k as it climbs (docs/model.md §3.2)
+                step = ClimbingStep(self.at, t, laws.uphill_speed(m), state.paths.track)
+                step.trail = (self.at, laws.closed_wall_height(m, R), laws.climbing_step_trail_slope(m, E))
+                z.set_lower(step)
+                return None, [step, z], (self,)
+            front = Front(Regime.B, self.at, t, m.zero, state.paths.track)
+            z.set_lower(front)
             emitted, touched = front.settle(state, t)
             return emitted, touched, (self,)
         emitted, touched = self._emit(state, t, laws.closed_wall_emitted_deficit(m, E),
@@ -828,12 +864,8 @@ class CliffFoot(ClosedWallBoundary):
         z = self.zone
         if not _overtops(state, z, self.at, t, self.height):
             return super().settle(state, t)
-        front = Front(Regime.B, self.at, t, state.model.zero, state.paths.track)
-        z.set_lower(front)
-        state.paths.close(self, t)
         self.zone = None
-        emitted, touched = front.settle(state, t)
-        return emitted, touched, (self,)
+        return land_on_ground(state, z, self.at, t, self.height, self)
 
     def certificate(self, state, t):
         """The next downhill break to arrive, or the deposit reaching the top, whichever is first."""
@@ -865,6 +897,100 @@ class CliffFoot(ClosedWallBoundary):
     def check_edge(self, state, t, r, h, tol) -> None:
         assert abs(r) <= tol and h <= self.height + tol, (
             f"r = {r}, h = {h} at the foot of a cliff of top {self.height}")
+
+
+class ClimbingStep(Boundary):
+    """The lower edge of a zone that carries a step of h up the pile (docs/model.md §3.2).
+
+    Below it the ground is static and stands higher than the zone's surface by H = r-/k: R is the
+    same on both sides, so the ground there is R/k, and the edge rides the uphill family at v_u
+    with the step, laying ground of slope ``laws.climbing_step_trail_slope``. It holds while the
+    arriving R_x <= k theta_f (that ground is then no steeper than theta_f) and r- > 0; then a front
+    takes over: a retreating one when the step is spent, one that goes on downhill when R_x rises
+    above k theta_f or a jump of r arrives.
+    """
+
+    __slots__ = ()
+    path_kind = "step"
+    lays_ground_to_the_wall = True
+
+    def _r_minus(self, state, t):
+        """r just above the edge, on the zone's side."""
+        m = state.model
+        z = self.zone
+        x = self.x(t)
+        return laws.rolling_thickness(m, z.R_at(m, x, t, 0), z.h_at(m, x, t, 0))
+
+    def settle(self, state, t):
+        """Go on laying ground R/k; or hand over to the front the laws give. Returns
+        ``(emitted, touched, gone)``."""
+        m = state.model
+        pol = state.policy
+        z = self.zone
+        x = state.snap(self.x(t))
+        top = self.trail_height(x)
+        state.commit_trail(self, x, top, t)
+        self.trail = None
+        E = z.down.offset(0)
+        h_full = laws.closed_wall_height(m, z.R_at(m, x, t, 0))
+        r_minus = self._r_minus(state, t)
+        if pol.negative(r_minus, "r", top):
+            raise UnsupportedRegimeError(
+                law="front (docs/model.md §3.2)",
+                detail=f"r = {r_minus} < 0 arrives at a zone's edge that carries a step of h")
+        if not pol.positive(r_minus, "r", top):                # the step is spent: r is continuous
+            front = Front(Regime.B, x, t, m.zero, state.paths.track)
+            z.set_lower(front)
+            state.paths.close(self, t)
+            emitted, touched = front.settle(state, t)
+            return emitted, touched, (self,)
+        if h_full - top > state.r_slack(top, t) or laws.front_advances(m, E):
+            return land_on_ground(state, z, x, t, top, self)            # the grains go on over the ground
+        self.anchor(x, t, laws.uphill_speed(m))
+        self.trail = (x, h_full, laws.climbing_step_trail_slope(m, E))
+        return None, [self, z], ()
+
+    def law_speed(self, state, t):
+        return laws.uphill_speed(state.model)
+
+    def law_trail_slope(self, state, t):
+        """The slope of the ground it lays, by its law."""
+        return laws.climbing_step_trail_slope(state.model, self.zone.down.offset(0))
+
+    def certificate(self, state, t):
+        """The next downhill break to arrive, or the step spent (r- falling to 0 at (v + v_u) E)."""
+        z = self.zone
+        m = state.model
+        best = _arrival(self, state, t, z.down, z.down.lowest, K.DOWNHILL_AT_STEP)
+        when = decay_time(t, self._r_minus(state, t), laws.rolling_rate_on_uphill(m, z.down.offset(0)))
+        if when is not None:
+            best = _earlier(best, (when, K.STEP_SPENT), state.policy)
+        return best
+
+    def fire(self, state, kind, t):
+        """Absorb the downhill break that arrived, if any, and settle (docs/model.md §3.2)."""
+        z = self.zone
+        x = self.x(t)
+        if kind is K.DOWNHILL_AT_STEP:
+            z.down.absorb_lower(t, x)
+        emitted, touched, gone = self.settle(state, t)
+        return Fired(kind, x, emitted, touched + [z.upper], gone=gone)
+
+    def can_fire(self, state, kind) -> bool:
+        if kind is K.DOWNHILL_AT_STEP:
+            return bool(self.zone.down.breaks)
+        return kind is K.STEP_SPENT
+
+    def before_freezing(self, state, t) -> None:
+        """Lay the ground below the step up to where the zone vanishes (in float mode, put exactly
+        on the wall or a break within rounding, as the zone's freezing place is)."""
+        x = state.snap(self.x(t))
+        state.commit_trail(self, x, self.trail_height(x), t)
+        self.trail = None
+
+    def check_edge(self, state, t, r, h, tol) -> None:
+        assert r >= -tol and h <= self.trail_height(self.x(t)) + tol, (
+            f"r- = {r}, h = {h} at an edge carrying a step below ground {self.trail_height(self.x(t))}")
 
 
 class InflowSchedule:

@@ -47,6 +47,8 @@ class EventKind(str, enum.Enum):
     FRONT_AT_CLIFF = "front_at_cliff"
     DOWNHILL_AT_CLIFF = "downhill_at_cliff"
     CLIFF_FILLED = "cliff_filled"
+    DOWNHILL_AT_STEP = "downhill_at_step"
+    STEP_SPENT = "step_spent"
     STEADY_STATE = "steady_state"
 
     @property

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 from . import laws
 from .checks import check_state
-from .boundaries import CliffFoot, ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
+from .boundaries import CliffFoot, ClimbingStep, ClosedWallBoundary, Front, OpenEdgeBoundary, Tail
 from .errors import UnsupportedRegimeError
 from .events import EventKind, Regime
 from .numbers import unlimited_digits
@@ -68,7 +68,7 @@ def _edge(b) -> dict:
         out["regime"] = b.regime.value
     if b.path_kind == CliffFoot.path_kind:
         out.update({"at": _num(b.at), "height": _num(b.height)})
-    if b.path_kind in ("front", "tail"):
+    if b.path_kind in ("front", "tail", ClimbingStep.path_kind):
         out.update({"x0": _num(b.x0), "t0": _num(b.t0),
                     "ahead": None if getattr(b, "ahead", None) is None else _num(b.ahead),
                     "trail": None if b.trail is None else [_num(v) for v in b.trail]})
@@ -263,15 +263,17 @@ def _read_edge(rd, obj, field, kinds, far):
     if kind == CliffFoot.path_kind:
         at = rd.num(_get(obj, "at", f"{field}.at"), f"{field}.at")
         return CliffFoot(at, rd.num(_get(obj, "height", f"{field}.height"), f"{field}.height"), 0 * at)
-    if kind not in _REGIMES:
+    if kind not in _REGIMES and kind != ClimbingStep.path_kind:
         return far
-    regime = _get(obj, "regime", f"{field}.regime")
-    if regime not in _REGIMES[kind]:
-        raise ValueError(f"checkpoint field {field}.regime must be one of {_REGIMES[kind]} (got {regime!r})")
-    cls = Front if kind == "front" else Tail
     x0 = rd.num(_get(obj, "x0", f"{field}.x0"), f"{field}.x0")
     t0 = rd.num(_get(obj, "t0", f"{field}.t0"), f"{field}.t0")
-    b = cls(Regime(regime), x0, t0, 0 * x0)
+    if kind == ClimbingStep.path_kind:
+        b = ClimbingStep(x0, t0, 0 * x0)
+    else:
+        regime = _get(obj, "regime", f"{field}.regime")
+        if regime not in _REGIMES[kind]:
+            raise ValueError(f"checkpoint field {field}.regime must be one of {_REGIMES[kind]} (got {regime!r})")
+        b = (Front if kind == "front" else Tail)(Regime(regime), x0, t0, 0 * x0)
     if kind == "front":
         b.ahead = rd.opt(_get(obj, "ahead", f"{field}.ahead"), f"{field}.ahead")
     trail = _get(obj, "trail", f"{field}.trail")
@@ -322,14 +324,15 @@ def _derive(sim, zones, field_of):
             speed = edge.law_speed(state, t)
             edge.speed = speed
             if edge.trail is not None:
-                m = sim.model
-                h_x = z.up.slope(end)
-                tx, th, slope = edge.trail
-                if not sim.policy.same_slope(slope, laws.frozen_slope(m, h_x, speed)):
+                slope, law = edge.trail[2], edge.law_trail_slope(state, t)
+                if not sim.policy.same_slope(slope, law):
                     raise ValueError(f"checkpoint field {f}.{role}.trail: slope {slope} is not the one the "
-                                     f"laws give ({laws.frozen_slope(m, h_x, speed)})")
-            if (edge.regime is Regime.RETREAT) != (edge.trail is not None) and role == "lower":
+                                     f"laws give ({law})")
+            if (role == "lower" and edge.regime is not None
+                    and (edge.regime is Regime.RETREAT) != (edge.trail is not None)):
                 raise ValueError(f"checkpoint field {f}.{role}.trail: a front lays a trail only while it retreats")
+            if edge.path_kind == ClimbingStep.path_kind and edge.trail is None:
+                raise ValueError(f"checkpoint field {f}.{role}.trail is missing for an edge carrying a step")
 
 
 def from_json(cls: type[Simulation], text: str) -> Simulation:
@@ -427,7 +430,7 @@ def from_json(cls: type[Simulation], text: str) -> Simulation:
     state.schedule.done = done
     zones, fields = [], []
     saved = _get(data, "zones", "zones", list)
-    lower_kinds = ("front", CliffFoot.path_kind) + (() if far is None else (far.path_kind,))
+    lower_kinds = ("front", CliffFoot.path_kind, ClimbingStep.path_kind) + (() if far is None else (far.path_kind,))
     for i, zd in enumerate(saved):
         f = f"zones[{i}]"
         up = _read_family(rd, _get(zd, "up", f"{f}.up", dict), f"{f}.up", "uphill", laws.uphill_speed(model))

@@ -72,6 +72,7 @@ __all__ = [
     "open_edge_is_steady",
     "cell_period",
     "height_rate",
+    "climbing_step_trail_slope",
     "inflow_mass",
     "layer_width",
     "rolling_magnitude",
@@ -381,6 +382,13 @@ def edge_flux(model, r):
 def height_rate(model, deficit):
     """``h_t = v_u (theta_f - h_x)`` where grains roll, at a place that stands still (docs/model.md §1)."""
     return model.v_u * deficit
+
+
+def climbing_step_trail_slope(model, excess):
+    """Slope of the ground a lower edge that carries a step of h lays as it climbs at v_u:
+    ``theta_f + (v + v_u)^2 (R_x - k theta_f) / v_u^2`` (the ground is R/k there; docs/model.md §3.2).
+    It is at most theta_f while ``excess = R_x - k theta_f <= 0``."""
+    return model.theta_f + (model.v + model.v_u) ** 2 * excess / model.v_u ** 2
 
 
 def closed_wall_height(model, R):

@@ -78,6 +78,7 @@ _STYLE: dict[str, dict[str, Any]] = {
     "edge": {"color": "tab:brown", "linestyle": ":", "linewidth": 3.0},
     "closed": {"color": "0.2", "linestyle": "-", "linewidth": 3.0},
     "cliff": {"color": "tab:brown", "linestyle": "-", "linewidth": 3.0},
+    "step": {"color": "black", "linestyle": "--", "linewidth": 2.0},
 }
 _LABEL = {
     "uphill": "uphill break, speed +v_u\n(breaks of r and h)",
@@ -88,6 +89,7 @@ _LABEL = {
     "edge": "open edge (grains spill)",
     "closed": "closed wall",
     "cliff": "foot of a cliff (grains stopped)",
+    "step": "edge carrying a step of h",
 }
 
 

@@ -21,7 +21,7 @@ True
 from __future__ import annotations
 
 from . import laws
-from .boundaries import CliffFoot, Front, Tail
+from .boundaries import Front, Tail, land_on_ground
 from .errors import UnsupportedRegimeError
 from .events import EventKind, Fired, Regime
 from .kinematics import decay_time
@@ -298,10 +298,8 @@ class Zone:
         top = front.cliff_top(state, t, x)
         if top is None:
             emitted, more = front.settle(state, t)
-        else:                 # on a step of h: the part above stands at the foot of the ground laid below
-            state.paths.close(front, t)
-            fired = CliffFoot(x, top, zero).receive(state, new, t, gone=(front,))
-            emitted, more, gone = fired.emitted, list(fired.touched), fired.gone
+        else:                 # on a step of h: the part above stands on the ground laid below
+            emitted, more, gone = land_on_ground(state, new, x, t, top, front)
         return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower],
                      gone=gone)
 
@@ -324,6 +322,11 @@ class Zone:
         for b in (self.lower, self.upper):
             b.detach_from_zone(state, t)
         touched = [above.lower] if above is not None else []
+        emitted = None
         if state.is_wall(self.upper):
             touched.append(state.schedule)            # its next breakpoint may now change nothing
-        return Fired(EventKind.ZONE_FROZEN, x, None, touched, gone=(self, self.lower, self.upper))
+            if state.policy.positive(state.inflow.right(t), "r"):
+                # the ground a climbing step laid reached the wall: the pouring starts on it anew
+                emitted, born = state.schedule.birth(state, t)
+                touched += born
+        return Fired(EventKind.ZONE_FROZEN, x, emitted, touched, gone=(self, self.lower, self.upper))
