@@ -48,7 +48,7 @@ TRIVIAL = ("BitOr", "BitAnd", "BitXor", "LShift", "RShift")
 
 
 def config(module, tests, timeout):
-    cmd = " ".join([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests])
+    cmd = " ".join([sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-p", "no:cacheprovider", *tests])
     return (f'[cosmic-ray]\nmodule-path = "{module}"\ntimeout = {timeout}\nexcluded-modules = []\n'
             f'test-command = "{cmd}"\n\n[cosmic-ray.distributor]\nname = "local"\n')
 
@@ -98,7 +98,7 @@ def recheck(session, module, work, env):
                             check=True).stdout.split():
         shutil.copy2(REPO / f, work / f)
     original = (work / module).read_text()
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *FAST_TESTS]
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-p", "no:cacheprovider", *FAST_TESTS]
     with use_db(str(session)) as db:
         survivors = [(item, result) for item, result in db.completed_work_items
                      if result.test_outcome == TestOutcome.SURVIVED]

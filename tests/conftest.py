@@ -14,7 +14,8 @@ settings.register_profile(
 settings.register_profile(
     "thorough", deadline=None, max_examples=1000, suppress_health_check=[HealthCheck.too_slow])
 # CI runs the suite twice: "ci" is derandomized (the same examples on every run, so a failure
-# reproduces), "ci-random" draws new ones each time; both print the blob that replays a failure
+# reproduces), "ci-random" draws new ones (CI seeds it from the commit, --hypothesis-seed, so a
+# re-run of one commit draws the same); both print the blob that replays a failure
 # (@reproduce_failure), so a bug found by chance is not lost.
 settings.register_profile(
     "ci", parent=settings.get_profile("default"), derandomize=True, database=None, print_blob=True)

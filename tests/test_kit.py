@@ -251,7 +251,10 @@ def test_from_type_works_without_importing_the_kit():
     proc = subprocess.run([sys.executable, "-c", USER_TEST], capture_output=True, text=True, env=env, cwd="/")
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr
     env["HYPOTHESIS_NO_PLUGINS"] = "1"                        # without the entry point it cannot work
-    proc = subprocess.run([sys.executable, "-c", USER_TEST], capture_output=True, text=True, env=env, cwd="/")
+    no_shrink = ("from hypothesis import Phase, settings\n"  # (fail at once: shrinking the failure is slow)
+                 "settings.register_profile('quick', phases=[Phase.generate]); settings.load_profile('quick')\n")
+    proc = subprocess.run([sys.executable, "-c", no_shrink + USER_TEST], capture_output=True, text=True, env=env,
+                          cwd="/")
     assert proc.returncode != 0 and "ThickFlow" in proc.stderr
 
 

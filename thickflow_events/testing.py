@@ -44,6 +44,7 @@ Scenario(v=Fraction(3, 10), v_u=1, theta_f=Fraction(1, 2), inflow=((0, 1),), hor
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
@@ -74,9 +75,11 @@ F = Fraction
 
 # --- numbers -------------------------------------------------------------------------------------
 
+@functools.lru_cache(maxsize=None)
 def _rationals(lo, hi, *, pivot=0, den=8):
     """Rationals in [lo, hi] with denominator at most ``den``, shrinking to ``pivot`` (an integer
-    in [lo, hi]), then toward small denominators."""
+    in [lo, hi]), then toward small denominators. One strategy per set of arguments: strategies
+    drawn inside others are built once, not at every draw."""
     lo, hi = F(lo), F(hi)
 
     @st.composite
@@ -166,6 +169,22 @@ def _slope_fraction(edge_cases):
     return st.one_of(plain, st.just(F(1)), near)
 
 
+@st.composite
+def _pile(draw, piece, max_pieces, lam, theta):
+    """The draw of ``piles``: pieces laid from the wall leftwards, shifted to a drawn base."""
+    pieces = draw(st.lists(piece, max_size=max_pieces))
+    base = draw(_rationals(0, 2, pivot=0, den=4)) * lam * theta
+    x, h = F(0), F(0)
+    pts = [(x, h)]
+    for width, a in pieces:
+        x = x - width * lam
+        h = h - a * theta * width * lam
+        pts.append((x, h))
+    pts.reverse()
+    low = min(p[1] for p in pts)
+    return [(_number(px), _number(ph - low + base)) for px, ph in pts]
+
+
 def piles(model: ThickFlow, *, max_pieces: int = 4, edge_cases: bool = False,
           scale: Number = 1) -> st.SearchStrategy[list[tuple[Any, Any]]]:
     """Initial static piles ``[(x0, h0), ..., (0, hN)]`` for ``model``.
@@ -213,21 +232,7 @@ def piles(model: ThickFlow, *, max_pieces: int = 4, edge_cases: bool = False,
         widths = st.one_of(widths, st.sampled_from([F(1, 100), F(1, 1000)]))
     piece = st.tuples(widths, _slope_fraction(edge_cases))
 
-    @st.composite
-    def draw_pile(draw):
-        pieces = draw(st.lists(piece, max_size=max_pieces))
-        base = draw(_rationals(0, 2, pivot=0, den=4)) * lam * theta
-        x, h = F(0), F(0)
-        pts = [(x, h)]
-        for width, a in pieces:
-            x = x - width * lam
-            h = h - a * theta * width * lam
-            pts.append((x, h))
-        pts.reverse()
-        low = min(p[1] for p in pts)
-        return [(_number(px), _number(ph - low + base)) for px, ph in pts]
-
-    return draw_pile()
+    return _pile(piece, max_pieces, lam, theta)
 
 
 def _exact_model(model):
@@ -238,6 +243,36 @@ def _exact_model(model):
 
 
 # --- inflows -------------------------------------------------------------------------------------
+
+@st.composite
+def _inflow(draw, tau, gaps, level, moves, max_pieces):
+    """The draw of ``inflows``: a start, then up to ``max_pieces`` moves after drawn gaps."""
+    pts = [(F(0), draw(level))]
+    t = F(0)
+    for _ in range(draw(st.integers(0, max_pieces))):
+        t = t + draw(gaps) * tau
+        q = pts[-1][1]
+        if q == 0:                                   # dry: restart with a jump, or stay dry
+            if draw(st.booleans()):
+                pts.append((t, F(0)))
+            else:
+                pts += [(t, F(0)), (t, draw(level))]
+            continue
+        move = draw(st.sampled_from(moves))
+        if move == "hold":
+            pts.append((t, q))
+        elif move == "ramp":
+            pts.append((t, draw(level)))
+        elif move == "jump":
+            new = draw(level)
+            pts += [(t, q)] + ([(t, new)] if new != q else [])
+        elif move == "stop":
+            pts += [(t, q), (t, F(0))]
+        else:
+            pts.append((t, F(0)))
+    return [(_number(a), _number(b)) for a, b in pts]
+
+
 
 def inflows(model: ThickFlow, *, max_pieces: int = 4, edge_cases: bool = False,
             stops: bool = True) -> st.SearchStrategy[list[tuple[Any, Any]]]:
@@ -284,34 +319,7 @@ def inflows(model: ThickFlow, *, max_pieces: int = 4, edge_cases: bool = False,
     level = _rationals(F(1, 4), 3, pivot=1, den=4)
     moves = ["hold", "ramp", "jump"] + (["stop", "rampstop"] if stops else [])
 
-    @st.composite
-    def draw_inflow(draw):
-        pts = [(F(0), draw(level))]
-        t = F(0)
-        for _ in range(draw(st.integers(0, max_pieces))):
-            t = t + draw(gaps) * tau
-            q = pts[-1][1]
-            if q == 0:                                   # dry: restart with a jump, or stay dry
-                if draw(st.booleans()):
-                    pts.append((t, F(0)))
-                else:
-                    pts += [(t, F(0)), (t, draw(level))]
-                continue
-            move = draw(st.sampled_from(moves))
-            if move == "hold":
-                pts.append((t, q))
-            elif move == "ramp":
-                pts.append((t, draw(level)))
-            elif move == "jump":
-                new = draw(level)
-                pts += [(t, q)] + ([(t, new)] if new != q else [])
-            elif move == "stop":
-                pts += [(t, q), (t, F(0))]
-            else:
-                pts.append((t, F(0)))
-        return [(_number(a), _number(b)) for a, b in pts]
-
-    return draw_inflow()
+    return _inflow(tau, gaps, level, tuple(moves), max_pieces)
 
 
 # --- far boundaries ------------------------------------------------------------------------------
