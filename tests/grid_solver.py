@@ -24,7 +24,10 @@ One step of length dt (explicit, all from the state at the start of the step):
    - closed_wall: none needed, see step 3.
 3. Exchange e_i = dt v_u (theta_f - s_i), moved from r* to h:
    - e > 0 (below repose) deposits min(e, r*): never more grains than are rolling;
-   - e < 0 (above repose) erodes -e, but only where r* > 0: a static pile is frozen;
+   - e < 0 (above repose) erodes -e, but only where r* > r_min (``r_min = 0`` by default): a
+     static pile is frozen. A threshold r_min > 0 is the activation of a metastable slope
+     (docs/model.md §3.7): without it, the numerical precursor that smears a front ahead of
+     itself erodes such a slope at once, and the front runs at the grid speed dx / dt;
    - closed_wall: cell 0 deposits all of r*_0, the discrete form of r(-L) = 0 (the grains
      stopped by the wall come to rest against it; a finite capacity there would pile them up
      as a rolling reservoir instead of reflecting them as a step in h).
@@ -66,7 +69,9 @@ class GridSolver:
     Parameters: ``v``, ``v_u``, ``theta_f`` as in docs/model.md; ``L`` the domain length;
     ``n_cells`` the number of cells; ``cfl`` in (0, 1]; ``h0`` a vectorised callable giving
     the initial static profile (default 0), sampled at cell centres; ``inflow`` a callable
-    r0(t) >= 0 or a constant; ``far`` one of "floor", "open_edge", "closed_wall".
+    r0(t) >= 0 or a constant; ``far`` one of "floor", "open_edge", "closed_wall"; ``r_min``
+    the erosion threshold (>= 0, see step 3); ``r_init`` a vectorised callable giving the rolling
+    layer at t = 0 (default 0), averaged over each cell from samples.
 
     >>> s = GridSolver(0.3, 1.0, 0.5, L=4.0, n_cells=40, inflow=1.0)
     >>> s.run_until(2.0)
@@ -86,6 +91,8 @@ class GridSolver:
         h0: Optional[Callable[[np.ndarray], np.ndarray]] = None,
         inflow: Union[float, Callable[[float], float]] = 1.0,
         far: str = "floor",
+        r_min: float = 0.0,
+        r_init: Optional[Callable[[np.ndarray], np.ndarray]] = None,
     ) -> None:
         self.v = _positive("v", v)
         self.v_u = _positive("v_u", v_u)
@@ -117,7 +124,14 @@ class GridSolver:
                 raise ValueError(f"inflow must be >= 0 (got {inflow!r})")
             self._r0 = lambda t: r0
 
+        self.r_min = float(r_min)
+        if not (self.r_min >= 0 and math.isfinite(self.r_min)):
+            raise ValueError(f"r_min must be a finite number >= 0 (got {r_min!r})")
         self.r = np.zeros(self.n_cells)
+        if r_init is not None:                     # cell averages from 8 samples in each cell
+            sub = (np.arange(8) + 0.5) / 8 - 0.5
+            samples = np.asarray(r_init(self.x[:, None] + sub[None, :] * self.dx), dtype=np.float64)
+            self.r = np.maximum(samples.mean(axis=1), 0.0)
         self.h = self.h0.copy()
         self.time = 0.0
         self._inflow_mass = 0.0
@@ -158,7 +172,7 @@ class GridSolver:
 
         # 3. exchange: deposit (limited by the grains present) or erode (only where rolling)
         e = dt * self.v_u * (self.theta_f - slope)
-        e = np.where(e > 0, np.minimum(e, r_star), np.where(r_star > 0, e, 0.0))
+        e = np.where(e > 0, np.minimum(e, r_star), np.where(r_star > self.r_min, e, 0.0))
         if self.far == "closed_wall":
             e[0] = r_star[0]  # r(-L) = 0: every grain reaching the wall comes to rest there
         self.r = r_star - e  # >= 0 since e <= r_star
@@ -190,7 +204,7 @@ class GridSolver:
         return float(self.x[idx[0]]) if idx.size else None
 
     def mass(self) -> float:
-        """Grains added to the domain: dx * sum(r + h - h0), so 0 at t = 0."""
+        """Grains added to the domain: dx * sum(r + h - h0), so 0 at t = 0 with no rolling layer."""
         return float(self.dx * (np.sum(self.r) + np.sum(self.h - self.h0)))
 
     def inflow_mass(self) -> float:

@@ -346,12 +346,13 @@ class Front(Boundary):
                 self.trail = (x, h, z.up.slope(0))
                 return None, touched
         g_val, g_slope, _ = state.static_ahead(below, x)
+        self.regime = laws.front_regime_on_ground(m, self.regime, g_slope)
         s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
         emitted = None
         if self.regime is Regime.RETREAT:
             self.ahead = None
-            self.trail = (x, h, laws.frozen_slope(m, z.up.slope(0), s))
+            self.trail = (x, h, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(0), s), "retreating front", x))
             return emitted, touched
         if g_val - h > state.r_slack(h, t):
             raise UnsupportedRegimeError(
@@ -483,7 +484,10 @@ class Tail(Boundary):
         touched = [self, z]
         x, h, D, E, r_minus = z.edge_state(m, -1, t)
         state.commit_trail(self, x, h, t)
-        self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
+        # a regime-A tail over a slope above repose keeps its jump as it grows from 0; a regime-B one
+        # turns to A there once no empty stretch lies below it (docs/model.md §3.7)
+        self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t),
+                                       self.regime is Regime.A and laws.erodes(m, D))
         while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, z, -1, t, x, h, D, E):
             x = _collapse(state, self, -1, t, x, h)
             touched.append(z.lower)
@@ -494,9 +498,10 @@ class Tail(Boundary):
             self.anchor(x, t, s)
             self.trail = (x, h, z.up.slope(-1))
         else:
+            self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t), laws.erodes(m, D))
             s = laws.tail_speed(m, self.regime, D, E)
             self.anchor(x, t, s)
-            self.trail = (x, h, laws.frozen_slope(m, z.up.slope(-1), s))
+            self.trail = (x, h, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(-1), s), "tail", x))
         above = state.above(z)
         if above is not None:
             touched.append(above.lower)

@@ -5,13 +5,15 @@ They are those of docs/model.md §5 and the engine's own bookkeeping. Each has a
 
 - ``"mass balance"``: mass + outflow = initial mass + inflow mass (exact in exact mode);
 - ``"r >= 0"``: the rolling layer is nowhere negative;
-- ``"h >= initial pile"``: the static height never falls below the pile at t = 0;
+- ``"h >= initial pile"``: the static height never falls below the pile at t = 0 (unless the pile
+  has metastable slopes, which rolling grains erode, docs/model.md §3.7);
 - ``"h continuous"``: h jumps only at the pile's own cliffs (and at the steps a closed wall
   reflects);
 - ``"static ground"``: where nothing rolled since the previous check, h is unchanged; left of
   every place a zone ever reached, h is the initial pile (see ``check_invariants`` for when this
   can be decided);
-- ``"slopes"``: no slope of h above theta_f;
+- ``"slopes"``: no slope of h above theta_max (theta_f by default; the slopes in between are
+  metastable, docs/model.md §3.7);
 - ``"zones"``: zones ordered, not inverted, inside the domain [far boundary, 0];
 - ``"characteristics"``: in each family, segments and breaks in step and ordered, every break
   inside its zone, each segment's offset that of its slope, the family moving at its law's speed,
@@ -185,13 +187,14 @@ def check_invariants(sim) -> None:
     if r.min() < -value_tol:
         _fail("r >= 0", f"min r = {r.min()}", t, _where_min(r))
     gap = h - state.initial
-    if gap.min() < -value_tol:
+    if not _metastable_pile(state) and gap.min() < -value_tol:
         _fail("h >= initial pile", f"h is below the initial pile by {-gap.min()}", t, _where_min(gap))
     pts = h.points
     for (xa, _, ya), (xb, yb, _) in zip(pts, pts[1:]):
         slope = (yb - ya) / (xb - xa)
-        if laws.above_repose(m, slope) > tol("slope", m.theta_f):
-            _fail("slopes", f"h has slope {slope} on [{xa}, {xb}], above theta_f = {m.theta_f}", t, xa)
+        if laws.above_static_limit(m, slope) > tol("slope", m.theta_max):
+            limit = f"theta_max = {m.theta_max}" if m.metastable else f"theta_f = {m.theta_f}"
+            _fail("slopes", f"h has slope {slope} on [{xa}, {xb}], above {limit}", t, xa)
     if not closed and sim.exact:
         cliffs = set(state.initial.jumps)
         for x in h.jumps:
@@ -221,6 +224,15 @@ def check_invariants(sim) -> None:
                               f"- inflow mass {fed} = {balance}, not 0", t)
 
     _SEEN[sim] = _Seen(t, sim.event_count, h, edges, moving)
+
+
+def _metastable_pile(state) -> bool:
+    """True when the initial pile has a slope above theta_f: rolling grains erode it there, and h
+    may fall below the pile (docs/model.md §3.7)."""
+    pts = state.initial.points
+    m = state.model
+    return m.metastable and any(laws.metastable_ground(m, (yb - ya) / (xb - xa))
+                                for (xa, _, ya), (xb, yb, _) in zip(pts, pts[1:]))
 
 
 def _pending_at(sim, t, tol):

@@ -27,7 +27,8 @@ from .family import BoundaryPath
 from .model import ThickFlow
 from .piecewise import PiecewiseLinear
 from .queue import EventQueue
-from .scenario import far_boundary, inflow_function, pile_points
+from .layer import start_layers
+from .scenario import far_boundary, inflow_function, pile_points, rolling_layers
 from .state import RunState
 from .static import StaticProfile
 
@@ -38,18 +39,21 @@ __all__ = ["Simulation", "Event", "EventKind"]
 INSTANT_BOUND = 1000
 
 
-def run_scales(model, inflow, pile_pts, far):
+def run_scales(model, inflow, pile_pts, far, layers=None):
     """The problem's own scales ``(length, time, height)`` for the float number policy.
 
-    Lengths: the layer width of the largest inflow, the pile's extent and the far boundary's
-    distance; times: the first event time of the largest inflow; heights: the largest inflow and
-    the pile's heights.
+    Lengths: the layer width of the largest inflow (or initial rolling layer), the pile's extent,
+    the far boundary's distance and the initial layer's extent; times: the first event time of the
+    largest inflow or layer; heights: the largest inflow, layer and the pile's heights.
     """
     values = [abs(v) for p in inflow.points for v in p[1:]] + [abs(inflow.constant_left)]
+    if layers:
+        values += [max(a, b) for z in layers for _, a, b in z]
     r0 = max(values) or 1
     heights = [abs(h) for _, h, _ in pile_pts]
     length = max([laws.layer_width(model, r0), abs(pile_pts[0][0])]
-                 + ([abs(far.at)] if far is not None else []))
+                 + ([abs(far.at)] if far is not None else [])
+                 + ([abs(layers[0][0][0])] if layers else []))
     return {"length": length, "time": laws.first_event_time(model, r0), "height": max([r0, *heights])}
 
 
@@ -60,7 +64,11 @@ class Simulation:
     floor from t = 0 (the problem of "How sandpiles spill"). ``inflow=[(t0, q0), (t1, q1), ...]``
     gives a schedule instead (linear between points, a repeated time is a jump, constant after the
     last point), and ``pile=[(x0, h0), ..., (0, hN)]`` an initial static pile (flat at h0 left of
-    its first point). ``far=OpenEdge(at=-L)`` or ``far=ClosedWall(at=-L)`` ends the domain. The
+    its first point). ``rolling=[(x0, r0), ...]`` gives a rolling layer at t = 0 in the same
+    convention (a repeated x is a jump, r = 0 outside the points): each interval where it is > 0 is
+    a zone from the start, and with no ``r0`` or ``inflow`` nothing is poured (an avalanche
+    started by a pulse, docs/model.md §3.7). ``ThickFlow(..., theta_max=...)`` lets the pile stand
+    above theta_f. ``far=OpenEdge(at=-L)`` or ``far=ClosedWall(at=-L)`` ends the domain. The
     run's number type is the model's: with an exact model every time, place and value is a
     Fraction, and a float passed in raises TypeError.
 
@@ -77,7 +85,7 @@ class Simulation:
     ('front_A_to_B', Fraction(26, 3), Fraction(-13, 5))
     """
 
-    def __init__(self, model: ThickFlow, *, r0=None, inflow=None, pile=None, far=None,
+    def __init__(self, model: ThickFlow, *, r0=None, inflow=None, pile=None, far=None, rolling=None,
                  check: bool = False, history: bool = False, fast: bool = True):
         if not isinstance(model, ThickFlow):
             raise TypeError(f"model must be a ThickFlow (got {model!r}); "
@@ -85,11 +93,23 @@ class Simulation:
         zero = model.zero
         pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
         far = far_boundary(model, far, pts)
+        layers = rolling_layers(model, rolling, pts, far) if rolling is not None else None
+        if layers is not None and r0 is None and inflow is None:
+            inflow = [(0, 0)]                          # an avalanche started by a pulse: nothing poured
         inflow = inflow_function(model, r0=r0, inflow=inflow)
         self._setup(model, inflow=inflow, initial=PiecewiseLinear(pts), ground=StaticProfile(pts), far=far,
-                    time=zero, count=0, mass0=None, check=check, fast=fast, history=history)
+                    time=zero, count=0, mass0=None, check=check, fast=fast and layers is None, history=history,
+                    layers=layers)
         state = self._state
-        if inflow.right(zero) > 0 or inflow.slope(zero) > 0:
+        if layers is not None:
+            try:
+                touched = start_layers(state, layers)
+            except UnsupportedRegimeError as exc:
+                raise exc.at(zero, None) from None
+            self._reschedule(touched)
+            self._cache = None
+            self._mass0 = self.mass()
+        if state.wall_zone is None and (inflow.right(zero) > 0 or inflow.slope(zero) > 0):
             try:
                 _, touched = state.schedule.birth(state, zero)
             except UnsupportedRegimeError as exc:
@@ -106,11 +126,12 @@ class Simulation:
                    mass0=mass0, check=check, fast=fast)
         return sim
 
-    def _setup(self, model, *, inflow, initial, ground, far, time, count, mass0, check, fast, history=False):
+    def _setup(self, model, *, inflow, initial, ground, far, time, count, mass0, check, fast, history=False,
+               layers=None):
         """Set every field of a simulation with no zone yet (a new run, or one read from a checkpoint)."""
         self.model = model
         self.exact = model.exact
-        scales = run_scales(model, inflow, initial.points or [(model.zero, model.zero, model.zero)], far)
+        scales = run_scales(model, inflow, initial.points or [(model.zero, model.zero, model.zero)], far, layers)
         self.policy = model.policy.for_run(**scales)
         self._state = RunState(model, self.policy, inflow=inflow, initial=initial, ground=ground, far=far,
                                track=history)

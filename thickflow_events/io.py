@@ -92,7 +92,8 @@ def to_json(sim) -> str:
         "version": VERSION,
         "mode": m.mode,
         "backend": m.backend,
-        "model": {"v": _num(m.v), "v_u": _num(m.v_u), "theta_f": _num(m.theta_f)},
+        "model": {"v": _num(m.v), "v_u": _num(m.v_u), "theta_f": _num(m.theta_f),
+                  **({"theta_max": _num(m.theta_max)} if m.metastable else {})},
         "inflow": {"points": [[_num(p) for p in pt] for pt in state.inflow.points],
                    "constant": _num(state.inflow.constant_left), "done": _num(state.schedule.done)},
         "initial": {"points": [[_num(p) for p in pt] for pt in state.initial.points],
@@ -296,6 +297,8 @@ def from_json(cls, text: str):
     rd = _Reader(mode)
     mdl = _get(data, "model", "model", dict)
     params = {k: rd.num(_get(mdl, k, f"model.{k}"), f"model.{k}") for k in ("v", "v_u", "theta_f")}
+    if "theta_max" in mdl:                        # metastable piles (docs/model.md §3.7); theta_f otherwise
+        params["theta_max"] = rd.num(mdl["theta_max"], "model.theta_max")
     backend = data.get("backend", "fractions")
     if backend not in ("fractions", "gmpy2"):
         raise ValueError(f"checkpoint field backend must be 'fractions' or 'gmpy2' (got {backend!r})")

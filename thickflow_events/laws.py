@@ -59,6 +59,7 @@ __all__ = [
     "slope_deficit",
     "slope_from_deficit",
     "slope_from_excess",
+    "slope_excess",
     "front_regime",
     "front_advances",
     "rolling_slope",
@@ -75,6 +76,11 @@ __all__ = [
     "layer_width",
     "rolling_magnitude",
     "first_event_time",
+    "above_static_limit",
+    "metastable_ground",
+    "erodes",
+    "front_regime_on_ground",
+    "standing_slope",
 ]
 
 
@@ -245,6 +251,12 @@ def tail_regime_B_speed(model, deficit, r_x):
         raise UnsupportedRegimeError(law=law, detail=f"r_x = {r_x} >= 0 just below the tail")
     s = -model.v + model.v_u * deficit / r_x
     if s > -model.v:
+        if s > 0:
+            raise UnsupportedRegimeError(
+                law="tail, uphill avalanche (docs/model.md §3.3, §3.7)",
+                detail=f"speed s = {s} above -v = {-model.v} and positive: the tail would climb into the "
+                       f"static ground above it, which needs a rule for setting static grains in motion "
+                       f"that the model lacks")
         if s > -model.v + _slack(model, model.v):
             raise UnsupportedRegimeError(law=law, detail=f"speed s = {s} above -v = {-model.v}")
         s = -model.v                              # rounding, at h_x = theta_f
@@ -311,6 +323,11 @@ def slope_deficit(model, h_x):
 def slope_from_deficit(model, deficit):
     """The uphill slope ``h_x = theta_f - deficit``."""
     return model.theta_f - deficit
+
+
+def slope_excess(model, R_x):
+    """``R_x - k theta_f``: how far a downhill slope lies from the one that separates advance from retreat."""
+    return R_x - model.k_theta
 
 
 def slope_from_excess(model, excess):
@@ -436,15 +453,17 @@ def rolling_slope_magnitude(model, deficit, excess):
     return abs(excess) + abs(model.k * deficit)
 
 
-def tail_regime(regime, r_minus, r_slack):
-    """The regime of a tail once what arrived has been absorbed (docs/model.md §3.3).
+def tail_regime(regime, r_minus, r_slack, erodes=False):
+    """The regime of a tail once what arrived has been absorbed (docs/model.md §3.3, §3.7).
 
     A regime-B tail that overtook a jump (r- > 0 below it) turns to A; a regime-A tail whose jump
-    is gone (r- <= 0) turns to B.
+    is gone (r- <= 0) turns to B. ``erodes``: the zone's slope at the tail lies above repose
+    (``laws.erodes``), so r below the tail grows along the downhill lines: a tail with r- = 0
+    there is in regime A, its jump growing from 0 (docs/model.md §3.7).
     """
-    if regime is Regime.B and r_minus > r_slack:
+    if regime is Regime.B and (r_minus > r_slack or (erodes and not r_minus < -r_slack)):
         return Regime.A
-    if regime is Regime.A and not r_minus > r_slack:
+    if regime is Regime.A and not r_minus > r_slack and not erodes:
         return Regime.B
     return regime
 
@@ -507,6 +526,55 @@ def layer_width(model, r0):
 def first_event_time(model, r0):
     """``t_1 = (v + v_u) r0 / (v v_u theta_f)`` (docs/model.md §4): the problem's time scale."""
     return layer_width(model, r0) / model.v
+
+
+# --- Section 3.7: metastable ground (static slopes in (theta_f, theta_max]) ---------------------------
+
+def above_static_limit(model, slope):
+    """``slope - theta_max``: how far a static slope lies above the steepest one that can stand
+    (> 0 cannot stand; docs/model.md §3.7)."""
+    return slope - model.theta_max
+
+
+def metastable_ground(model, g_slope) -> bool:
+    """True when the static slope ahead of a front lies above repose (beyond rounding): the ground is
+    metastable, and grains that reach it erode it (docs/model.md §3.7)."""
+    return g_slope > model.theta_f + model.policy.threshold(model.theta_f)
+
+
+def erodes(model, deficit) -> bool:
+    """True when a zone's slope lies above repose (``theta_f - h_x < 0`` beyond rounding): r grows
+    along the downhill lines there, at ``-v_u (theta_f - h_x)`` (docs/model.md §2, §3.7)."""
+    return deficit < -model.policy.threshold(model.theta_f)
+
+
+def front_regime_on_ground(model, regime, g_slope):
+    """The regime of a front over static ground of slope g' (docs/model.md §3.7).
+
+    An advancing regime-B front that reaches metastable ground (g' > theta_f) turns to regime A:
+    r- = 0 there, but the regime-B speed ``-v E / (E + k (theta_f - g'))`` would be faster than
+    the grains themselves, and just behind the front r grows along the downhill lines at
+    ``d r-/dt = v k (g' - theta_f) > 0``. Any other regime is kept.
+    """
+    if regime is Regime.B and metastable_ground(model, g_slope):
+        return Regime.A
+    return regime
+
+
+def standing_slope(model, slope, where, x=None):
+    """A slope that a boundary lays as static ground, refused when it is steeper than theta_max
+    (docs/model.md §3.7): such ground cannot stand, and the laws have no rule for its collapse.
+
+    With ``theta_max = theta_f`` the laws of §3 never lay a slope above theta_f, and the slope is
+    returned as it is.
+    """
+    if model.theta_max > model.theta_f and model.policy.positive(above_static_limit(model, slope), "slope",
+                                                                  model.theta_max):
+        raise UnsupportedRegimeError(
+            law=f"{where}, static ground laid above theta_max (docs/model.md §3.7)", x=x,
+            detail=f"the ground left static has slope {slope} > theta_max = {model.theta_max} "
+                   f"(theta_f = {model.theta_f}); it cannot stand, and the model has no law for its collapse")
+    return slope
 
 
 def _slack(model, scale):

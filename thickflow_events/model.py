@@ -30,6 +30,10 @@ class ThickFlow:
         (> 0).
     theta_f : int, Fraction or float
         The repose slope (> 0).
+    theta_max : int, Fraction or float, optional
+        The steepest slope a static pile can stand at (>= theta_f; default theta_f). Static slopes
+        in (theta_f, theta_max] are metastable: they stand until rolling grains reach them, and
+        are then eroded (docs/model.md §3.7).
     exact : bool or None, optional
         ``None`` (the default) decides from the inputs: ints and Fractions give an exact model,
         any float a float model. ``True`` forces exact mode (a float is then refused), ``False``
@@ -41,7 +45,7 @@ class ThickFlow:
 
     Attributes
     ----------
-    v, v_u, theta_f : number
+    v, v_u, theta_f, theta_max : number
         The parameters, in the model's number type.
     k, c : number
         ``v_u / (v + v_u)`` and ``v k theta_f``.
@@ -53,7 +57,8 @@ class ThickFlow:
     Raises
     ------
     ValueError
-        A parameter is zero, negative, NaN or infinite (the message names it and its value).
+        A parameter is zero, negative, NaN or infinite (the message names it and its value), or
+        ``theta_max`` is below ``theta_f``.
     TypeError
         A parameter is not a number, a Fraction is mixed with a float, ``exact=True`` meets a
         float, or ``exact`` is not True, False or None.
@@ -72,11 +77,14 @@ class ThickFlow:
     TypeError: ...
     """
 
-    __slots__ = ("v", "v_u", "theta_f", "mode", "backend", "rational", "k", "c", "k_theta", "vu_theta",
+    __slots__ = ("v", "v_u", "theta_f", "theta_max", "mode", "backend", "rational", "k", "c", "k_theta", "vu_theta",
                  "wall_gain", "zero", "policy")
 
-    def __init__(self, v, v_u, theta_f, *, exact: bool | None = None, backend: str = "fractions"):
+    def __init__(self, v, v_u, theta_f, *, theta_max=None, exact: bool | None = None,
+                 backend: str = "fractions"):
         raw = {"v": v, "v_u": v_u, "theta_f": theta_f}
+        if theta_max is not None:
+            raw["theta_max"] = theta_max
         for name, value in raw.items():
             kind_of(value, name)
             positive(value, name)
@@ -85,6 +93,11 @@ class ThickFlow:
         mode = decide_mode(raw, exact)
         rational = rational_type(backend)
         vals = {name: to_mode(value, mode, name, rational) for name, value in raw.items()}
+        if "theta_max" not in vals:
+            vals["theta_max"] = vals["theta_f"]
+        elif vals["theta_max"] < vals["theta_f"]:
+            raise ValueError(f"theta_max = {vals['theta_max']} is below theta_f = {vals['theta_f']}; a pile "
+                             f"stands at least up to its repose slope: give theta_max >= theta_f, or leave it out")
         derived = laws.derived_constants(vals["v"], vals["v_u"], vals["theta_f"])
         policy = (ExactPolicy() if mode == EXACT
                   else FloatPolicy(slope=vals["theta_f"], speed=vals["v"] + vals["v_u"]))
@@ -142,18 +155,34 @@ class ThickFlow:
     def __eq__(self, other):
         if not isinstance(other, ThickFlow):
             return NotImplemented
-        return ((self.v, self.v_u, self.theta_f, self.mode, self.backend)
-                == (other.v, other.v_u, other.theta_f, other.mode, other.backend))
+        return ((self.v, self.v_u, self.theta_f, self.theta_max, self.mode, self.backend)
+                == (other.v, other.v_u, other.theta_f, other.theta_max, other.mode, other.backend))
 
     def __hash__(self):
-        return hash((self.v, self.v_u, self.theta_f, self.mode, self.backend))
+        return hash((self.v, self.v_u, self.theta_f, self.theta_max, self.mode, self.backend))
+
+    @property
+    def metastable(self) -> bool:
+        """True when static slopes above theta_f can stand (``theta_max > theta_f``, docs/model.md §3.7).
+
+        Examples
+        --------
+        >>> from fractions import Fraction
+        >>> ThickFlow(1, 1, Fraction(1, 2)).metastable
+        False
+        >>> ThickFlow(1, 1, Fraction(1, 2), theta_max=Fraction(3, 5)).metastable
+        True
+        """
+        return self.theta_max > self.theta_f
 
     def __repr__(self):
-        return f"ThickFlow(v={self.v!r}, v_u={self.v_u!r}, theta_f={self.theta_f!r})"
+        more = f", theta_max={self.theta_max!r}" if self.metastable else ""
+        return f"ThickFlow(v={self.v!r}, v_u={self.v_u!r}, theta_f={self.theta_f!r}{more})"
 
     def __reduce__(self):
-        return (_rebuild, (self.v, self.v_u, self.theta_f, self.exact, self.backend))
+        return (_rebuild, (self.v, self.v_u, self.theta_f, self.exact, self.backend,
+                           self.theta_max if self.metastable else None))
 
 
-def _rebuild(v, v_u, theta_f, exact, backend="fractions"):
-    return ThickFlow(v, v_u, theta_f, exact=exact, backend=backend)
+def _rebuild(v, v_u, theta_f, exact, backend="fractions", theta_max=None):
+    return ThickFlow(v, v_u, theta_f, theta_max=theta_max, exact=exact, backend=backend)

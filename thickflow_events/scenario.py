@@ -10,7 +10,7 @@ from . import laws
 from .numbers import positive
 from .piecewise import PiecewiseLinear
 
-__all__ = ["pile_points", "inflow_function"]
+__all__ = ["pile_points", "inflow_function", "rolling_layers"]
 
 
 def _pair(item, name, i):
@@ -32,7 +32,9 @@ def pile_points(model, pile):
         ``[(x0, h0), ..., (0, hN)]``: x ascending, the last point at the wall x = 0, every segment's
         slope at most theta_f (nothing above the repose slope can stand). An x given twice is a
         cliff, ``(x, h_left), (x, h_right)``: the ground drops toward the wall there
-        (``h_left > h_right``). Left of the first point the floor is flat at h0.
+        (``h_left > h_right``). Left of the first point the floor is flat at h0. With
+        ``ThickFlow(..., theta_max=...)`` slopes up to theta_max stand (metastable above theta_f,
+        docs/model.md §3.7).
 
     Returns
     -------
@@ -63,7 +65,14 @@ def pile_points(model, pile):
     >>> pile_points(m, [(-1, 0), (0, 1)])
     Traceback (most recent call last):
     ...
-    ValueError: pile segment 0 from (-1, 0) to (0, 1) has slope 1 > theta_f = 1/2; a static pile cannot stand above the repose slope
+    ValueError: pile segment 0 from (-1, 0) to (0, 1) has slope 1 > theta_f = 1/2; a static pile cannot stand above the repose slope (ThickFlow(..., theta_max=...) lets it stand up to theta_max)
+    >>> steep = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2), theta_max=Fraction(4, 5))
+    >>> pile_points(steep, [(-1, 0), (0, Fraction(7, 10))])[1][1]         # metastable: it stands
+    Fraction(7, 10)
+    >>> pile_points(steep, [(-1, 0), (0, 1)])
+    Traceback (most recent call last):
+    ...
+    ValueError: pile segment 0 from (-1, 0) to (0, 1) has slope 1 > theta_max = 4/5 (theta_f = 1/2); a static pile cannot stand above theta_max
     """
     if isinstance(pile, (str, bytes)) or not hasattr(pile, "__iter__"):
         raise TypeError(f"pile must be a list of (x, h) pairs ending at x = 0 (got {pile!r})")
@@ -97,9 +106,14 @@ def pile_points(model, pile):
                          f"flat at its first height")
     for i, ((xa, _, ha, _), (xb, hb, _, _)) in enumerate(zip(merged, merged[1:])):
         slope = (hb - ha) / (xb - xa)
-        if model.policy.positive(laws.above_repose(model, slope), "slope", model.theta_f):
+        if not model.metastable and model.policy.positive(laws.above_repose(model, slope), "slope", model.theta_f):
             raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
-                             f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope")
+                             f"theta_f = {model.theta_f}; a static pile cannot stand above the repose slope "
+                             f"(ThickFlow(..., theta_max=...) lets it stand up to theta_max)")
+        if model.policy.positive(laws.above_static_limit(model, slope), "slope", model.theta_max):
+            raise ValueError(f"pile segment {i} from ({xa}, {ha}) to ({xb}, {hb}) has slope {slope} > "
+                             f"theta_max = {model.theta_max} (theta_f = {model.theta_f}); a static pile "
+                             f"cannot stand above theta_max")
     return [(x, a, b) for x, a, b, _ in merged]
 
 
@@ -253,3 +267,115 @@ def far_boundary(model, far, pile_pts):
             raise ValueError(f"OpenEdge height = {given} differs from the pile's height {height} at x = {x}; "
                              f"leave height out, or give a pile with that height there")
     return OpenEdgeBoundary(x, height, model.zero)
+
+
+def rolling_layers(model, rolling, pile_pts, far=None):
+    """Check an initial rolling layer r(x, 0) and return its zones, one per maximal interval with r > 0.
+
+    Parameters
+    ----------
+    model : ThickFlow
+        The model, whose number type converts the values.
+    rolling : list of (x, r)
+        ``[(x0, r0), ..., (xN, rN)]`` in the convention of ``pile``: x ascending and <= 0, linear
+        between points, a jump where an x repeats, and r = 0 outside the points (so a first or
+        last value above 0 is a jump from 0). Every r must be >= 0.
+    pile_pts : list of tuple
+        The pile's points, as ``pile_points`` returns them: the ground under the layer must be
+        continuous there (no cliff).
+    far : OpenEdgeBoundary, ClosedWallBoundary or None
+        The far boundary: the layer must lie right of it.
+
+    Returns
+    -------
+    list of list of tuple
+        For each zone, from the lowest up, its points ``(x, r_left, r_right)``: the first is its
+        lower edge (``r_right`` there is the jump of a regime-A front, 0 for regime B), the last
+        its upper edge (``r_left`` the jump of a regime-A tail, 0 for regime B); in between, r > 0.
+
+    Raises
+    ------
+    ValueError
+        Not ascending, an x above 0 or beyond the far boundary, an x given more than twice, a
+        negative r, a cliff of the pile under the layer, or no point with r > 0.
+    TypeError
+        ``rolling`` is not a list of pairs, or a float in an exact run.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from thickflow_events import ThickFlow
+    >>> m = ThickFlow(Fraction(3, 10), 1, Fraction(1, 2))
+    >>> flat = [(Fraction(0), Fraction(0), Fraction(0))]
+    >>> [[(int(x), int(a), int(b)) for x, a, b in z] for z in rolling_layers(m, [(-3, 1), (-2, 1)], flat)]
+    [[(-3, 0, 1), (-2, 1, 0)]]
+    >>> len(rolling_layers(m, [(-4, 0), (-3, 1), (-2, 0), (-1, 2), (0, 0)], flat))    # r = 0 at x = -2 parts them
+    2
+    >>> rolling_layers(m, [(-2, 1), (-3, 1)], flat)
+    Traceback (most recent call last):
+    ...
+    ValueError: rolling x values must be ascending: rolling[1] x = -3 comes after x = -2
+    """
+    if isinstance(rolling, (str, bytes)) or not hasattr(rolling, "__iter__"):
+        raise TypeError(f"rolling must be a list of (x, r) pairs with x <= 0 (got {rolling!r})")
+    zero = model.zero
+    merged = []                                   # (x, r_left, r_right, repeated)
+    for i, item in enumerate(rolling):
+        try:
+            x, r = item
+        except (TypeError, ValueError):
+            raise ValueError(f"rolling[{i}] must be a pair (x, r) of numbers (got {item!r})") from None
+        x, r = model.number(x, f"rolling[{i}] x"), model.number(r, f"rolling[{i}] r")
+        if x != x or r != r or x in (float("inf"), float("-inf")) or r == float("inf"):
+            raise ValueError(f"rolling[{i}] = ({x!r}, {r!r}) must be finite")
+        if not r >= 0:
+            raise ValueError(f"rolling[{i}] r = {r} is negative; a rolling layer is >= 0 (write (x, 0) where "
+                             f"nothing rolls)")
+        if x > 0:
+            raise ValueError(f"rolling[{i}] x = {x} is above 0; the layer lies on the pile, x <= 0 (the inflow "
+                             f"wall is at x = 0)")
+        if far is not None and x < far.at:
+            raise ValueError(f"rolling[{i}] x = {x} lies beyond the far boundary at {far.at}; start the layer at "
+                             f"or right of {far.at}")
+        if merged and x == merged[-1][0]:
+            if merged[-1][3]:
+                raise ValueError(f"rolling x = {x} appears more than twice; a jump needs exactly two points")
+            merged[-1] = (x, merged[-1][1], r, True)
+            continue
+        if merged and not x > merged[-1][0]:
+            raise ValueError(f"rolling x values must be ascending: rolling[{i}] x = {x} comes after x = {merged[-1][0]}")
+        merged.append((x, r, r, False))
+    if not any(a > 0 or b > 0 for _, a, b, _ in merged):
+        raise ValueError(f"rolling must have a point with r > 0 (got {rolling!r}); leave it out for a pile at rest")
+    pts = [(merged[0][0], zero, merged[0][2])] + [(x, a, b) for x, a, b, _ in merged[1:]]
+    x, a, _ = pts[-1]
+    pts[-1] = (x, a, zero)
+    zones, current = [], None
+    for i in range(len(pts) - 1):
+        x, a, b = pts[i]
+        rolls = b > 0 or pts[i + 1][1] > 0          # r > 0 inside the segment from x to the next point
+        if current is not None:
+            if rolls and not (a == 0 and b == 0):
+                current.append((x, a, b))
+                continue
+            current.append((x, a, zero))            # r = 0 here: the zone ends
+            zones.append(current)
+            current = None
+        if rolls:
+            current = [(x, zero, b)]
+    if current is not None:
+        x, a, _ = pts[-1]
+        current.append((x, a, zero))
+        zones.append(current)
+    if not zones:
+        raise ValueError(f"rolling has no interval with r > 0 (got {rolling!r}); a single point is not a layer: "
+                         f"give its extent, e.g. [(x, r), (x + 1, r)]")
+    zones = [z for z in zones if len(z) > 1]
+    cliffs = {x for x, left, right in pile_pts if left != right}
+    for z in zones:
+        lo, hi = z[0][0], z[-1][0]
+        for x in cliffs:
+            if lo <= x <= hi:
+                raise ValueError(f"the pile has a cliff at x = {x} under the rolling layer on [{lo}, {hi}]; the "
+                                 f"laws cover a layer over continuous ground: move the layer or the cliff")
+    return zones
