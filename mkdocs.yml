@@ -32,6 +32,7 @@ nav:
       - notebooks/02-piles-and-schedules.ipynb
       - notebooks/03-finite-cells.ipynb
       - notebooks/04-grid-convergence.ipynb
+      - notebooks/05-thick-avalanches.ipynb
   - Validation: validation.md
   - Performance: performance.md
   - How to cite: cite.md

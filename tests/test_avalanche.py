@@ -271,3 +271,44 @@ def test_rolling_layer_over_a_cliff_or_beyond_the_far_boundary_is_refused():
         tfe.Simulation(PAPER, rolling=[(-3, 1), (-1, 1)], pile=[(-4, 1), (-2, 1), (-2, 0), (0, 0)])
     with pytest.raises(ValueError, match=r"rolling\[0\] x = -12 lies beyond the far boundary at -10"):
         tfe.Simulation(PAPER, rolling=[(-12, 1), (-1, 1)], far=tfe.OpenEdge(at=-10))
+
+
+# --- the command line ------------------------------------------------------------------------------
+
+def test_cli_runs_a_pulse_on_a_metastable_slope(capsys):
+    """`thickflow run --theta-max ... --rolling ...` pours nothing, runs the pulse out to its freezing
+    and says the mass balance is exact; a steeper ground laid, or a theta_max below theta_f, is refused."""
+    from thickflow_events.cli import main
+    code = main(["run", "--theta-max", "3/2", "--pile=-10:0,0:7", "--rolling=-3:1,-2:1", "--format", "json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0
+    kinds = [e["kind"] for e in out["events"]]
+    assert kinds[-1] == "zone_frozen" and "front_A_to_B" in kinds
+    assert "a rolling layer" in out["summary"]["scenario"] and "no inflow" in out["summary"]["scenario"]
+    def refused(argv):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        return info.value.code, capsys.readouterr().err
+
+    code, err = refused(["run", "--theta-max", "4/5", "--pile=-10:0,0:7", "--rolling=-3:1,-2:1"])
+    assert code == 3 and "static ground laid above theta_max" in err and "x = -2" in err
+    code, err = refused(["run", "--theta-max", "2/5"])
+    assert code == 2 and "--theta-max: theta_max = 2/5 is below theta_f = 1/2" in err
+    code, err = refused(["run", "--rolling=-2:1,-3:1"])
+    assert code == 2 and "rolling x values must be ascending" in err
+
+
+def test_the_space_time_diagram_draws_the_rolling_zones_from_t_0():
+    """A run that starts with a rolling layer is drawn from t = 0: the first zone patch starts at the
+    layer's own edges, and the shaded polygon has those corners."""
+    from matplotlib.collections import PolyCollection
+    from thickflow_events import plot
+    sim = tfe.Simulation(PAPER, rolling=[(-3, 1), (-2, 1)], history=True)
+    rec = plot.record_spacetime(sim, F(26, 3))
+    first = rec.zones[0]
+    assert (first.t0, first.low0, first.high0) == (0, -3, -2)
+    assert rec.zones[-1].t1 == F(26, 3)
+    fig = plot.spacetime(rec)
+    zones = [c for c in fig.axes[0].collections if isinstance(c, PolyCollection) and c.get_gid() == "zones"]
+    corners = {tuple(map(float, p)) for p in zones[0].get_paths()[0].vertices}
+    assert (-3.0, 0.0) in corners and (-2.0, 0.0) in corners

@@ -235,6 +235,12 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
                                                  "e.g. --pile -4:0,0:2")
     run.add_argument("--far", type=_far, help="far boundary: edge:-L (an open edge) or wall:-L (a closed cell), "
                                               "e.g. --far edge:-10")
+    run.add_argument("--theta-max", dest="theta_max", type=_number,
+                     help="the steepest slope a static pile stands at (default theta_f); the pile's slopes "
+                          "above theta_f are metastable, e.g. --theta-max 4/5 --pile=-10:0,0:7")
+    run.add_argument("--rolling", type=_pairs,
+                     help="a rolling layer at t = 0, x:r,... (x ascending, <= 0; a repeated x is a jump; r = 0 "
+                          "outside), e.g. --rolling=-3:1,-2:1; with neither --r0 nor --inflow nothing is poured")
     run.add_argument("--checkpoint", metavar="FILE",
                      help="write a checkpoint to FILE (atomically) every --every events, at the end and on Ctrl-C")
     run.add_argument("--every", type=_positive_int, metavar="N",
@@ -268,6 +274,11 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     fig.add_argument("--inflow", type=_pairs, help="scenario only: inflow schedule t:r0,t:r0,...")
     fig.add_argument("--pile", type=_pairs, help="scenario only: initial static pile x:h,...,0:h")
     fig.add_argument("--far", type=_far, help="scenario only: far boundary edge:-L or wall:-L")
+    fig.add_argument("--theta-max", dest="theta_max", type=_number,
+                     help="scenario only: the steepest slope a static pile stands at (default theta_f)")
+    fig.add_argument("--rolling", type=_pairs,
+                     help="scenario only: a rolling layer at t = 0, x:r,...; with neither --r0 nor --inflow "
+                          "nothing is poured")
     fig.add_argument("--until", type=_number, metavar="T",
                      help="scenario only: draw up to the time T (default: the time of 6 periods of the "
                           "paper's problem with this r0)")
@@ -366,7 +377,7 @@ def _write_atomically(path: str, text: str) -> None:
 # --- the number type of a run ---------------------------------------------------------------------
 
 _MODEL_FLAGS = (("v", "--v", "v"), ("vu", "--vu", "v_u"), ("theta", "--theta", "theta_f"))
-_SCENARIO_FLAGS = ("r0", "inflow", "pile", "far", "until")
+_SCENARIO_FLAGS = ("r0", "inflow", "pile", "far", "until", "theta_max", "rolling")
 
 
 def _decide_exact(args: argparse.Namespace, names: Iterable[str]) -> bool:
@@ -393,7 +404,11 @@ def _model(args: argparse.Namespace) -> ThickFlow:
         if not value > 0:
             raise CliError(f"argument {flag}: {name} must be a positive number (got {_show(value)})")
         values[name] = value
-    return ThickFlow(values["v"], values["v_u"], values["theta_f"], exact=exact)
+    theta_max = getattr(args, "theta_max", None)
+    if theta_max is not None and not theta_max >= values["theta_f"]:
+        raise CliError(f"argument --theta-max: theta_max = {_show(theta_max)} is below theta_f = "
+                       f"{_show(values['theta_f'])}; give a value >= theta_f, or leave it out")
+    return ThickFlow(values["v"], values["v_u"], values["theta_f"], theta_max=theta_max, exact=exact)
 
 
 def _in_run(model: ThickFlow, flag: str, value: Number, where: str = "this run") -> Number:
@@ -411,7 +426,8 @@ def _build(args: argparse.Namespace) -> Simulation:
     """The simulation the flags ask for: resumed from a checkpoint, or new."""
     from .engine import Simulation
     if args.resume:
-        given = [f"--{n}" for n in ("v", "vu", "theta", "r0", "inflow", "pile", "far") if getattr(args, n) is not None]
+        given = [f"--{n.replace('_', '-')}" for n in ("v", "vu", "theta", "r0", "inflow", "pile", "far",
+                                                        "theta_max", "rolling") if getattr(args, n) is not None]
         if args.exact is not None:
             given.append("--exact" if args.exact else "--float")
         if given:
@@ -434,6 +450,8 @@ def _build(args: argparse.Namespace) -> Simulation:
     if args.inflow is not None:
         flow: dict[str, Any] = {"inflow": [(_in_run(model, "--inflow", t), _in_run(model, "--inflow", q))
                                            for t, q in args.inflow]}
+    elif args.rolling is not None and args.r0 is None:
+        flow = {}                                  # an avalanche started by a pulse: nothing is poured
     else:
         r0 = PAPER["r0"] if args.r0 is None else args.r0
         if not r0 > 0:
@@ -442,6 +460,8 @@ def _build(args: argparse.Namespace) -> Simulation:
         flow = {"r0": r0}
     pile = None if args.pile is None else [(_in_run(model, "--pile", x), _in_run(model, "--pile", h))
                                            for x, h in args.pile]
+    if args.rolling is not None:
+        flow["rolling"] = [(_in_run(model, "--rolling", x), _in_run(model, "--rolling", r)) for x, r in args.rolling]
     try:
         return Simulation(model, pile=pile, far=args.far, **flow)
     except (ValueError, TypeError) as exc:
@@ -543,13 +563,24 @@ class _Paper:
 
 def _is_paper_problem(sim: Simulation) -> bool:
     return (not sim.inflow.breakpoints and not sim.initial_pile.breakpoints and sim.initial_pile.constant_left == 0
-            and sim.far is None and sim.r0() > 0)
+            and sim.far is None and sim.r0() > 0 and sim.initial_mass == 0)
+
+
+def _rolls_at_start(sim: Simulation) -> bool:
+    """True when the run started with a rolling layer: its mass at t = 0 is more than the pile's."""
+    pile = sim.initial_pile
+    zero = sim.model.zero
+    a = sim.far if sim.far is not None else min([zero, *pile.breakpoints])
+    pile_mass = pile.integral(a, zero) - (pile.constant_left * (zero - a) if sim.far is None else zero)
+    return bool(sim.initial_mass != pile_mass)
 
 
 def _scenario_words(sim: Simulation) -> str:
     parts = []
     if sim.initial_pile.breakpoints or sim.initial_pile.constant_left != 0:
         parts.append("a pile")
+    if _rolls_at_start(sim):
+        parts.append("a rolling layer")
     if sim.inflow.breakpoints:
         parts.append("an inflow schedule")
     elif not sim.r0() > 0:
@@ -981,7 +1012,8 @@ def _cmd_figure(args: argparse.Namespace) -> int:
     if args.which != "1" and args.period is not None:
         raise CliError(f"argument --period: only figure 1 shows one period; figure {args.which} takes --periods")
     if args.which != "scenario":
-        extra = [f"--{n}" for n in ("inflow", "pile", "far", "until") if getattr(args, n) is not None]
+        extra = [f"--{n.replace('_', '-')}" for n in ("inflow", "pile", "far", "until", "theta_max", "rolling")
+                 if getattr(args, n) is not None]
         if extra:
             raise CliError(f"argument {extra[0]}: figure {args.which} is the paper's problem; "
                            f"draw another scenario with: thickflow figure scenario {extra[0]} ...")
@@ -1086,8 +1118,10 @@ def _scenario_kwargs(args: argparse.Namespace, model: ThickFlow, sim: Simulation
     flow: dict[str, Any] = {}
     if args.inflow is not None:
         flow["inflow"] = [(_in_run(model, "--inflow", t), _in_run(model, "--inflow", q)) for t, q in args.inflow]
-    else:
+    elif args.rolling is None or args.r0 is not None:
         flow["r0"] = sim.r0()
+    if args.rolling is not None:
+        flow["rolling"] = [(_in_run(model, "--rolling", x), _in_run(model, "--rolling", r)) for x, r in args.rolling]
     if args.pile is not None:
         flow["pile"] = [(_in_run(model, "--pile", x), _in_run(model, "--pile", h)) for x, h in args.pile]
     if args.far is not None:
