@@ -312,3 +312,46 @@ def test_the_space_time_diagram_draws_the_rolling_zones_from_t_0():
     zones = [c for c in fig.axes[0].collections if isinstance(c, PolyCollection) and c.get_gid() == "zones"]
     corners = {tuple(map(float, p)) for p in zones[0].get_paths()[0].vertices}
     assert (-3.0, 0.0) in corners and (-2.0, 0.0) in corners
+
+
+def test_layer_parts_touching_over_metastable_ground_are_refused():
+    """Two parts of a layer meeting at a point where r = 0 part at once on a flat floor, but roll on
+    together at -v over a metastable slope, which would need a merging of zones: refused there."""
+    layer = [(-4, 0), (-3, 1), (-2, 0), (-1, 1), (0, 0)]
+    flat = tfe.Simulation(PAPER, rolling=layer)
+    (_, top), (bottom, _) = flat.zones()
+    assert top == bottom == -2
+    below, above = flat.state.zones
+    assert above.lower.speed > -V > below.upper.speed                # the gap opens
+    with pytest.raises(tfe.UnsupportedRegimeError) as info:
+        tfe.Simulation(STEEP, pile=slope_pile(F(7, 10), 20), rolling=layer)
+    assert "initial rolling layer" in info.value.law and info.value.x == -2 and info.value.time == 0
+
+
+def test_a_ramp_from_zero_onto_metastable_ground_is_born_in_regime_A():
+    """r0 = a t poured onto a slope of 7/10: the front is born in regime A at -v, its jump growing from
+    0 at v k (g' - theta_f), instead of the self-similar regime-B birth of docs/model.md §3.3."""
+    sim = tfe.Simulation(META, inflow=[(0, 0), (10, 1)], pile=slope_pile(F(7, 10), 40), check=True)
+    assert sim.regime == "A" and sim.state.zones[0].lower.speed == -V
+    sim.run_until(10)
+    assert sim.front == -3 and sim.r(sim.front) == V * META.k * (F(7, 10) - THETA) * 10
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+
+
+@pytest.mark.parametrize("model,rolling,pile", [
+    # the layer's front retreats from t = 0: the ground it uncovers was under grains at t = 0
+    (tfe.ThickFlow(F(1, 10), F(13, 10), THETA), [(-10, 0), (F(-17, 2), F(1, 2)), (-5, 0)], None),
+    # two zones freeze at one instant, the second while the first's freezing is handled
+    (tfe.ThickFlow(F(7, 10), F(8, 5), THETA), [(-15, 1), (F(-29, 2), 1), (-11, 0), (F(-7, 2), 0), (-3, 0),
+                                               (-2, 1)], [(-2, 0), (0, 0)]),
+])
+def test_checked_layers_run_to_their_end_with_the_mass_exact(model, rolling, pile):
+    """Layers found by random runs: with the invariants checked after every event they freeze, every
+    zone gone and the mass exactly balanced."""
+    sim = tfe.Simulation(model, rolling=rolling, pile=pile, r0=1 if pile else None, check=True)
+    sim.run_until(300)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+    if pile is None:
+        assert sim.zones() == [] and sim.mass() == layer_mass(rolling)
+    else:
+        assert len(sim.zones()) == 1 and sim.state.wall_zone is not None

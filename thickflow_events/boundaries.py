@@ -830,7 +830,10 @@ class InflowSchedule:
         if f.right(at) > 0:
             regime, s = Regime.A, laws.front_regime_A_speed(m)
         else:
-            regime, s = Regime.B, laws.ramp_birth_front_speed(m, f.slope(at), g_slope)
+            # over metastable ground the front of a ramp is in regime A from its birth (docs/model.md §3.7)
+            regime = laws.front_regime_on_ground(m, Regime.B, g_slope)
+            s = (laws.front_regime_A_speed(m) if regime is Regime.A
+                 else laws.ramp_birth_front_speed(m, f.slope(at), g_slope))
         front = Front(regime, x, t, s, state.paths.track)
         front.ahead = g_slope
         up, down = state.new_families()

@@ -177,6 +177,8 @@ def check_invariants(sim) -> None:
             if edge is far:
                 continue
             law = edge.law_speed(state, t)
+            if z.is_spent(state, t) and _pending_at(sim, t, tol):
+                continue                # its edges stand together: it freezes at this instant
             if abs(edge.speed - law) > tol("speed", law):
                 kind = type(edge).__name__.lower()
                 _fail("edge laws", f"a regime-{edge.regime} {kind} moves at {edge.speed}; its law gives {law}", t, x)
@@ -210,8 +212,9 @@ def check_invariants(sim) -> None:
         if everywhere is not None:
             _same_ground(h, state.initial, left, everywhere, "the initial pile", t, tol)
     if seen is None and sim.event_count <= 1:
-        # the first check of a run: compare with t = 0, where every zone starts at the wall
-        seen = _Seen(m.zero, 0, state.initial, [], [])
+        # the first check of a run: compare with t = 0, where every zone starts at the wall or
+        # within the initial rolling layer
+        seen = _Seen(m.zero, 0, state.initial, [(state.start_low, m.zero)], [])
     if seen is not None:
         reach = _reach(sim, seen, edges, moving, t)
         if reach is not None:

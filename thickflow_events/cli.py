@@ -566,20 +566,11 @@ def _is_paper_problem(sim: Simulation) -> bool:
             and sim.far is None and sim.r0() > 0 and sim.initial_mass == 0)
 
 
-def _rolls_at_start(sim: Simulation) -> bool:
-    """True when the run started with a rolling layer: its mass at t = 0 is more than the pile's."""
-    pile = sim.initial_pile
-    zero = sim.model.zero
-    a = sim.far if sim.far is not None else min([zero, *pile.breakpoints])
-    pile_mass = pile.integral(a, zero) - (pile.constant_left * (zero - a) if sim.far is None else zero)
-    return bool(sim.initial_mass != pile_mass)
-
-
 def _scenario_words(sim: Simulation) -> str:
     parts = []
     if sim.initial_pile.breakpoints or sim.initial_pile.constant_left != 0:
         parts.append("a pile")
-    if _rolls_at_start(sim):
+    if sim.initial_layer is not None:
         parts.append("a rolling layer")
     if sim.inflow.breakpoints:
         parts.append("an inflow schedule")

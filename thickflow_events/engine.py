@@ -39,7 +39,7 @@ __all__ = ["Simulation", "Event", "EventKind"]
 INSTANT_BOUND = 1000
 
 
-def run_scales(model, inflow, pile_pts, far, layers=None):
+def run_scales(model, inflow, pile_pts, far, rolling=None):
     """The problem's own scales ``(length, time, height)`` for the float number policy.
 
     Lengths: the layer width of the largest inflow (or initial rolling layer), the pile's extent,
@@ -47,13 +47,13 @@ def run_scales(model, inflow, pile_pts, far, layers=None):
     largest inflow or layer; heights: the largest inflow, layer and the pile's heights.
     """
     values = [abs(v) for p in inflow.points for v in p[1:]] + [abs(inflow.constant_left)]
-    if layers:
-        values += [max(a, b) for z in layers for _, a, b in z]
+    if rolling is not None:                      # (lowest x, largest r) of the initial rolling layer
+        values.append(rolling[1])
     r0 = max(values) or 1
     heights = [abs(h) for _, h, _ in pile_pts]
     length = max([laws.layer_width(model, r0), abs(pile_pts[0][0])]
                  + ([abs(far.at)] if far is not None else [])
-                 + ([abs(layers[0][0][0])] if layers else []))
+                 + ([abs(rolling[0])] if rolling is not None else []))
     return {"length": length, "time": laws.first_event_time(model, r0), "height": max([r0, *heights])}
 
 
@@ -99,7 +99,8 @@ class Simulation:
         inflow = inflow_function(model, r0=r0, inflow=inflow)
         self._setup(model, inflow=inflow, initial=PiecewiseLinear(pts), ground=StaticProfile(pts), far=far,
                     time=zero, count=0, mass0=None, check=check, fast=fast and layers is None, history=history,
-                    layers=layers)
+                    rolling=None if layers is None else (min(z[0][0] for z in layers),
+                                                          max(max(a, b) for z in layers for _, a, b in z)))
         state = self._state
         if layers is not None:
             try:
@@ -118,23 +119,34 @@ class Simulation:
         self._reschedule([state.schedule])
 
     @classmethod
-    def blank(cls, model, *, inflow, initial, ground, far, time, count, mass0, check=False, fast=True):
+    def blank(cls, model, *, inflow, initial, ground, far, time, count, mass0, check=False, fast=True,
+              rolling=None):
         """A simulation at ``time`` with this scenario and ground but no zone yet (for checkpoints:
-        ``io.from_json`` fills it with ``restore_zones``)."""
+        ``io.from_json`` fills it with ``restore_zones``). ``rolling`` is ``(lowest x, largest r)`` of
+        the run's initial rolling layer, if it had one."""
         sim = cls.__new__(cls)
         sim._setup(model, inflow=inflow, initial=initial, ground=ground, far=far, time=time, count=count,
-                   mass0=mass0, check=check, fast=fast)
+                   mass0=mass0, check=check, fast=fast, rolling=rolling)
+        if rolling is not None:
+            sim._state.start_low = rolling[0]
         return sim
 
+    @property
+    def initial_layer(self):
+        """``(lowest x, largest r)`` of the rolling layer at t = 0, or None when the run started with
+        nothing rolling (docs/model.md §3.7)."""
+        return self._rolling
+
     def _setup(self, model, *, inflow, initial, ground, far, time, count, mass0, check, fast, history=False,
-               layers=None):
+               rolling=None):
         """Set every field of a simulation with no zone yet (a new run, or one read from a checkpoint)."""
         self.model = model
         self.exact = model.exact
-        scales = run_scales(model, inflow, initial.points or [(model.zero, model.zero, model.zero)], far, layers)
+        scales = run_scales(model, inflow, initial.points or [(model.zero, model.zero, model.zero)], far, rolling)
         self.policy = model.policy.for_run(**scales)
         self._state = RunState(model, self.policy, inflow=inflow, initial=initial, ground=ground, far=far,
                                track=history)
+        self._rolling = rolling
         self.time = time
         self._check_each = bool(check)
         self.history = [] if history else None

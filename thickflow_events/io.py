@@ -104,6 +104,7 @@ def to_json(sim) -> str:
         "time": _num(sim.time),
         "count": sim.event_count,
         "mass0": _num(sim.initial_mass),
+        **({"rolling": [_num(v) for v in sim.initial_layer]} if sim.initial_layer is not None else {}),
         "options": {"check": sim.options["check"], "fast": sim.options["fast"]},
         "zones": [{"up": _family(z.up), "down": _family(z.down), "lower": _edge(z.lower),
                    "upper": "wall" if state.is_wall(z.upper) else _edge(z.upper)} for z in state.zones],
@@ -324,10 +325,17 @@ def from_json(cls, text: str):
     count = _get(data, "count", "count", int)
     if count < 0:
         raise ValueError(f"checkpoint field count must be >= 0 (got {count})")
+    rolling = None
+    if "rolling" in data:                        # the initial rolling layer's (lowest x, largest r)
+        pair = _get(data, "rolling", "rolling", list)
+        if len(pair) != 2:
+            raise ValueError(f"checkpoint field rolling must be [lowest x, largest r] (got {pair!r})")
+        rolling = (rd.num(pair[0], "rolling[0]"), rd.num(pair[1], "rolling[1]"))
     sim = cls.blank(model, inflow=inflow, initial=initial, ground=static, far=far,
                     time=rd.num(_get(data, "time", "time"), "time"), count=count,
                     mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
-                    check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
+                    check=bool(options.get("check", False)), fast=bool(options.get("fast", True)),
+                    rolling=rolling)
     state = sim.state
     done = rd.num(_get(_get(data, "inflow", "inflow", dict), "done", "inflow.done"), "inflow.done")
     if not done <= sim.time:

@@ -352,6 +352,11 @@ def ramp_birth_front_speed(model, a, g_slope):
     ``QuadraticSurd`` of Q(sqrt(discriminant)), and the run goes on in that field.
     """
     G = model.theta_f - g_slope
+    if metastable_ground(model, g_slope):
+        raise UnsupportedRegimeError(
+            law="birth of a zone at the wall by a ramp from 0 (docs/model.md §3.3, §3.7)",
+            detail=f"the ground at the wall has slope {g_slope} > theta_f = {model.theta_f}: the front is "
+                   f"born in regime A there (laws.front_regime_on_ground), not by this law")
     A = a + model.v_u * G
     B = a * (model.v_u - model.v)
     disc = B * B + 4 * A * a * model.v * model.v_u

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from . import laws
 from .boundaries import Front, Tail
+from .errors import UnsupportedRegimeError
 from .events import Regime
 
 __all__ = ["start_layers"]
@@ -70,6 +71,7 @@ def start_layers(state, layers):
     m = state.model
     zero = m.zero
     touched = []
+    state.start_low = min(r_points[0][0] for r_points in layers)
     for r_points in layers:
         lo, hi = r_points[0][0], r_points[-1][0]
         pts = _piece_points(state, lo, hi, r_points)
@@ -96,4 +98,14 @@ def start_layers(state, layers):
             touched += z.upper.settle(state, zero)
         _, more = z.lower.settle(state, zero)
         touched += more
+    for below, above in zip(state.zones, state.zones[1:]):
+        tail, front = below.upper, above.lower
+        if (tail.x(zero) == front.x(zero) and not front.speed > tail.speed
+                and (front.regime is Regime.A or tail.regime is Regime.A)):
+            raise UnsupportedRegimeError(
+                law="initial rolling layer (docs/model.md §3.7)", x=front.x(zero),
+                detail=f"r = 0 only at this point between two parts of the layer, whose edges there roll on "
+                       f"together (the tail below at {tail.speed}, the front above at {front.speed}) with r "
+                       f"growing there: they are one avalanche, and the laws do not merge zones; give the "
+                       f"layer there as one interval with r > 0")
     return touched

@@ -49,11 +49,12 @@ class RunState:
     ``zones`` runs from the lowest zone up; ``wall`` is the inflow wall (the upper edge of the top
     zone while it pours), ``far`` the far boundary (None on an endless floor), ``schedule`` the
     owner of the inflow's breakpoints, ``ground`` the static profile, ``inflow`` r0(t) and
-    ``initial`` the pile at t = 0.
+    ``initial`` the pile at t = 0; ``start_low`` the lowest place grains rolled at t = 0 (the
+    lower edge of an initial rolling layer, docs/model.md §3.7; 0 otherwise).
     """
 
     __slots__ = ("model", "policy", "inflow", "initial", "ground", "zones", "wall", "far", "schedule",
-                 "paths")
+                 "paths", "start_low")
 
     def __init__(self, model, policy, *, inflow, initial, ground, far, track):
         self.model = model
@@ -67,6 +68,7 @@ class RunState:
         self.wall = InflowWall(zero, zero, zero, track)
         self.schedule = InflowSchedule(zero)
         self.paths = PathRecorder(track)
+        self.start_low = zero
 
     # --- zones ---------------------------------------------------------------------------------
 
