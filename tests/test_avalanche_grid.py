@@ -28,15 +28,15 @@ def threshold(dx):
     return 0.4 * dx ** 0.5
 
 
-def errors(model, kw, t, grid_kw, resolutions=RESOLUTIONS):
-    """L1 errors of r and h over [-L, 0] and the front's error, at time t, for each resolution."""
+def errors(model, kw, t, grid_kw, resolutions=RESOLUTIONS, length=L):
+    """L1 errors of r and h over [-length, 0] and the front's error, at time t, for each resolution."""
     sim = tfe.Simulation(model, **kw)
     sim.run_until(t)
     out = []
     for dx in resolutions:
         r_min = threshold(dx)
-        g = GridSolver(float(V), float(V_U), float(THETA), L=L, n_cells=int(round(L / dx)), r_min=r_min,
-                       **grid_kw)
+        g = GridSolver(float(V), float(V_U), float(THETA), L=length, n_cells=int(round(length / dx)),
+                       r_min=r_min, **grid_kw)
         g.run_until(float(t))
         x, r, h = g.state()
         out.append(dict(r=float(np.sum(np.abs(r - np.asarray(sim.r(x), dtype=float))) * dx),
@@ -45,10 +45,10 @@ def errors(model, kw, t, grid_kw, resolutions=RESOLUTIONS):
     return out
 
 
-def check(errs, tol_r, tol_h, tol_front):
-    assert_converges([e["r"] for e in errs], tol_r, "r")
-    assert_converges([e["h"] for e in errs], tol_h, "h")
-    assert_converges([e["front"] for e in errs], tol_front, "front")
+def check(errs, tol_r, tol_h, tol_front, fall=0.9):
+    assert_converges([e["r"] for e in errs], tol_r, "r", fall)
+    assert_converges([e["h"] for e in errs], tol_h, "h", fall)
+    assert_converges([e["front"] for e in errs], tol_front, "front", fall)
 
 
 POUR = (tfe.ThickFlow(V, V_U, THETA, theta_max=F(4, 5)),
@@ -86,6 +86,27 @@ def test_triangle_pulse_on_a_metastable_slope_converges():
     check(errs, tol_r=0.06, tol_h=0.05, tol_front=0.15)
 
 
+#: A layer thinning to 0 at its lower edge on a shelf at height 28/5 over a slope of 7/10 below
+#: x = -4, fed at the wall by r0 = 2: its regime-B front reaches the slope at t = 260/81 and turns
+#: to regime A there.
+SHELF = (tfe.ThickFlow(V, V_U, THETA, theta_max=F(3, 2)),
+         dict(pile=[(-12, 0), (-4, F(28, 5)), (0, F(28, 5))], rolling=[(F(-7, 2), 0), (-1, 2), (0, 2)], r0=2),
+         dict(inflow=2.0, h0=lambda x: np.where(x < -4, 0.7 * (x + 12), 5.6),
+              r_init=lambda x: np.where(x > -3.5, np.minimum(2.0, 2 * (x + 3.5) / 2.5), 0.0)))
+
+
+def test_a_regime_B_front_turning_to_A_on_metastable_ground_converges():
+    """The regime-B front of a layer reaches a metastable slope, turns to regime A at -v and erodes it;
+    at t = 12 the grid converges toward the engine (more slowly for h, whose error falls by about
+    0.9 a halving)."""
+    sim = tfe.Simulation(SHELF[0], **SHELF[1])
+    first = sim.step()
+    assert first.kind is tfe.EventKind.FRONT_AT_STATIC_BREAK and first.x == -4 and first.time == F(260, 81)
+    assert sim.regime == "A"
+    errs = errors(*SHELF[:2], 12, SHELF[2], length=12)
+    check(errs, tol_r=0.13, tol_h=0.125, tol_front=0.2, fall=0.93)
+
+
 def test_pulse_on_a_flat_floor_deposit_agrees_with_the_grid():
     """A rectangular pulse with no inflow freezes; its deposit converges on the grid (no threshold:
     nothing is metastable), and both keep the mass of the pulse."""
@@ -110,11 +131,15 @@ def _critical_emission(real):
     return wrong
 
 
-@pytest.mark.parametrize("case,t,tols", [(POUR, 10, (0.17, 0.12, 0.3)), (TRIANGLE, 5, (0.06, 0.05, 0.15))])
-def test_a_wrong_metastable_front_law_fails_the_comparison(monkeypatch, case, t, tols):
+@pytest.mark.parametrize("case,t,tols,length", [
+    (POUR, 10, (0.17, 0.12, 0.3, 0.9), L),
+    (TRIANGLE, 5, (0.06, 0.05, 0.15, 0.9), L),
+    (SHELF, 12, (0.13, 0.125, 0.2, 0.93), 12),
+], ids=["pour", "triangle", "shelf"])
+def test_a_wrong_metastable_front_law_fails_the_comparison(monkeypatch, case, t, tols, length):
     """With the front's emission over metastable ground replaced by the one over a critical slope,
     the same comparison fails."""
     monkeypatch.setattr(laws, "front_emitted_deficit", _critical_emission(laws.front_emitted_deficit))
-    errs = errors(*case[:2], t, case[2], resolutions=RESOLUTIONS[:3])
+    errs = errors(*case[:2], t, case[2], resolutions=RESOLUTIONS[:3], length=length)
     with pytest.raises(AssertionError):
         check(errs, *tols)
