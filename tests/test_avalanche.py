@@ -355,3 +355,16 @@ def test_checked_layers_run_to_their_end_with_the_mass_exact(model, rolling, pil
         assert sim.zones() == [] and sim.mass() == layer_mass(rolling)
     else:
         assert len(sim.zones()) == 1 and sim.state.wall_zone is not None
+
+
+def test_only_slopes_up_to_theta_max_are_metastable():
+    """Metastable ground is theta_f < g' <= theta_max: never in a model with theta_max = theta_f (so
+    its runs are those of the laws of §3 alone), and never a steeper slope (a cliff's sliver in float
+    mode); a zone slope above repose erodes only where metastable ground exists."""
+    assert laws.metastable_ground(META, F(7, 10)) and laws.metastable_ground(META, F(4, 5))
+    assert not laws.metastable_ground(META, F(81, 100)) and not laws.metastable_ground(META, THETA)
+    assert not laws.metastable_ground(PAPER, F(7, 10))
+    assert laws.erodes(META, F(-1, 10)) and not laws.erodes(PAPER, F(-1, 10))
+    assert laws.front_regime_on_ground(PAPER, Regime.B, F(7, 10)) is Regime.B
+    floats = tfe.ThickFlow(0.3, 1.0, 0.5, theta_max=0.8)
+    assert not laws.metastable_ground(floats, 0.5 * (1 + 1e-14)) and not laws.metastable_ground(floats, 5120.0)

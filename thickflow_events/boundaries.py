@@ -91,6 +91,9 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     up = z.up
     slope = laws.slope_from_deficit(m, deficit)
     q = up.q_of(x, t)
+    if not pol.exact and up.breaks and pol.same(up.x_of(up.lowest, t), x, "x"):
+        q = up.lowest                     # the lowest break stands on the edge, within rounding: the
+        #                                   segment below it has no width, and the new one replaces it
     value = laws.uphill_invariant(m, h, t)
     if pol.same_offset(deficit, up.offset(0)) and (continuous or pol.same(up.value(0, q), value, "r")):
         return None, []                   # the same segment, within rounding in float mode

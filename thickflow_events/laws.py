@@ -542,15 +542,22 @@ def above_static_limit(model, slope):
 
 
 def metastable_ground(model, g_slope) -> bool:
-    """True when the static slope ahead of a front lies above repose (beyond rounding): the ground is
-    metastable, and grains that reach it erode it (docs/model.md §3.7)."""
-    return g_slope > model.theta_f + model.policy.threshold(model.theta_f)
+    """True when the static slope ahead of a front is metastable, ``theta_f < g' <= theta_max`` (beyond
+    rounding above theta_f, within it of theta_max): grains that reach it erode it (docs/model.md
+    §3.7). Never with ``theta_max = theta_f``, and never for a steeper slope, which no static pile
+    has (in float mode, a sliver of a cliff)."""
+    if not model.theta_max > model.theta_f:
+        return False
+    return (g_slope > model.theta_f + model.policy.threshold(model.theta_f)
+            and not g_slope > model.theta_max + _slack(model, model.theta_max))
 
 
 def erodes(model, deficit) -> bool:
-    """True when a zone's slope lies above repose (``theta_f - h_x < 0`` beyond rounding): r grows
-    along the downhill lines there, at ``-v_u (theta_f - h_x)`` (docs/model.md §2, §3.7)."""
-    return deficit < -model.policy.threshold(model.theta_f)
+    """True when a zone's slope lies above repose (``theta_f - h_x < 0`` beyond rounding) in a model
+    with metastable ground: r grows along the downhill lines there, at ``-v_u (theta_f - h_x)``
+    (docs/model.md §2, §3.7). With ``theta_max = theta_f`` no zone slope lies above repose but by
+    rounding, and this is never True."""
+    return model.theta_max > model.theta_f and deficit < -model.policy.threshold(model.theta_f)
 
 
 def front_regime_on_ground(model, regime, g_slope):
