@@ -96,6 +96,9 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
     up = z.up
     slope = laws.slope_from_deficit(m, deficit)
     q = up.q_of(x, t)
+    if not pol.exact and up.breaks and pol.same(up.x_of(up.lowest, t), x, "x"):
+        q = up.lowest                     # the lowest break stands on the edge, within rounding: the
+        #                                   segment below it has no width, and the new one replaces it
     value = laws.uphill_invariant(m, h, t)
     if pol.same_offset(deficit, up.offset(0)) and (continuous or pol.same(up.value(0, q), value, "r")):
         return None, []                   # the same segment, within rounding in float mode
@@ -382,12 +385,13 @@ class Front(Boundary):
                 self.trail = (x, h, z.up.slope(0))
                 return None, touched
         g_val, g_slope, _ = state.static_ahead(below, x)
+        self.regime = laws.front_regime_on_ground(m, self.regime, g_slope)
         s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
         emitted = None
         if self.regime is Regime.RETREAT:
             self.ahead = None
-            self.trail = (x, h, laws.frozen_slope(m, z.up.slope(0), s))
+            self.trail = (x, h, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(0), s), "retreating front", x))
             return emitted, touched
         continuous = True
         if g_val - h > state.r_slack(h, t):
@@ -560,7 +564,10 @@ class Tail(Boundary):
         touched = [self, z]
         x, h, D, E, r_minus = z.edge_state(m, -1, t)
         state.commit_trail(self, x, h, t)
-        self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
+        # a regime-A tail over a slope above repose keeps its jump as it grows from 0; a regime-B one
+        # turns to A there once no empty stretch lies below it (docs/model.md §3.7)
+        self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t),
+                                       self.regime is Regime.A and laws.erodes(m, D))
         while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, z, -1, t, x, h, D, E):
             x = _collapse(state, self, -1, t, x, h)
             touched.append(z.lower)
@@ -571,9 +578,10 @@ class Tail(Boundary):
             self.anchor(x, t, s)
             self.trail = (x, h, z.up.slope(-1))
         else:
+            self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t), laws.erodes(m, D))
             s = laws.tail_speed(m, self.regime, D, E)
             self.anchor(x, t, s)
-            self.trail = (x, h, laws.frozen_slope(m, z.up.slope(-1), s))
+            self.trail = (x, h, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(-1), s), "tail", x))
         above = state.above(z)
         if above is not None:
             touched.append(above.lower)
@@ -1084,7 +1092,10 @@ class InflowSchedule:
         if f.right(at) > 0:
             regime, s = Regime.A, laws.front_regime_A_speed(m)
         else:
-            regime, s = Regime.B, laws.ramp_birth_front_speed(m, f.slope(at), g_slope)
+            # over metastable ground the front of a ramp is in regime A from its birth (docs/model.md §3.7)
+            regime = laws.front_regime_on_ground(m, Regime.B, g_slope)
+            s = (laws.front_regime_A_speed(m) if regime is Regime.A
+                 else laws.ramp_birth_front_speed(m, f.slope(at), g_slope))
         front = Front(regime, x, t, s, state.paths.track)
         front.ahead = g_slope
         up, down = state.new_families()

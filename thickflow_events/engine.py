@@ -29,7 +29,8 @@ from .model import ThickFlow
 from .numbers import Number, Value
 from .piecewise import PiecewiseLinear
 from .queue import EventQueue
-from .scenario import far_boundary, inflow_function, pile_points
+from .layer import start_layers
+from .scenario import far_boundary, inflow_function, pile_points, rolling_layers
 from .state import RunState
 from .static import StaticProfile
 
@@ -41,7 +42,7 @@ INSTANT_BOUND = 1000
 
 
 def run_scales(model: ThickFlow, inflow: PiecewiseLinear, pile_pts: list[tuple[Any, Any, Any]],
-               far: Any) -> dict[str, Any]:
+               far: Any, rolling: tuple[Any, Any] | None = None) -> dict[str, Any]:
     """The problem's own scales of length, time and height, for the float number policy.
 
     Parameters
@@ -54,14 +55,17 @@ def run_scales(model: ThickFlow, inflow: PiecewiseLinear, pile_pts: list[tuple[A
         The initial pile's points (as ``scenario.pile_points`` gives them).
     far : far boundary owner or None
         The far boundary (anything with an ``at``), or None.
+    rolling : (x, r) or None, optional
+        The lowest x and the largest r of the rolling layer at t = 0, if the run starts with one.
 
     Returns
     -------
     dict
         ``{"length": ..., "time": ..., "height": ...}``. The length is the largest of the layer
-        width of the largest inflow, the pile's extent and the far boundary's distance; the time
-        is the first event time of the largest inflow; the height is the largest of the inflow and
-        the pile's heights.
+        width of the largest inflow (or initial rolling layer), the pile's extent, the far
+        boundary's distance and the initial layer's extent; the time is the first event time of
+        the largest inflow or layer; the height is the largest of the inflow, the layer and the
+        pile's heights.
 
     Examples
     --------
@@ -72,10 +76,13 @@ def run_scales(model: ThickFlow, inflow: PiecewiseLinear, pile_pts: list[tuple[A
     {'length': Fraction(13, 5), 'time': Fraction(26, 3), 'height': Fraction(1, 1)}
     """
     values = [abs(v) for p in inflow.points for v in p[1:]] + [abs(inflow.constant_left)]
+    if rolling is not None:                      # (lowest x, largest r) of the initial rolling layer
+        values.append(rolling[1])
     r0 = max(values) or 1
     heights = [abs(h) for _, h, _ in pile_pts]
     length = max([laws.layer_width(model, r0), abs(pile_pts[0][0])]
-                 + ([abs(far.at)] if far is not None else []))
+                 + ([abs(far.at)] if far is not None else [])
+                 + ([abs(rolling[0])] if rolling is not None else []))
     return {"length": length, "time": laws.first_event_time(model, r0), "height": max([r0, *heights])}
 
 
@@ -84,10 +91,16 @@ class Simulation:
 
     ``Simulation(model, r0=...)`` pours a constant inflow r0 at the wall x = 0 onto an empty flat
     floor from t = 0 (the problem of "How sandpiles spill"). ``inflow=[(t0, q0), (t1, q1), ...]``
-    gives a schedule instead, and ``pile=[(x0, h0), ..., (0, hN)]`` an initial static pile.
-    ``far=OpenEdge(at=-L)`` or ``far=ClosedWall(at=-L)`` ends the domain. The run's number type is
-    the model's: with an exact model every time, place and value is a Fraction (or a
-    ``QuadraticSurd`` once a law needs a square root), and a float passed in raises TypeError.
+    gives a schedule instead (linear between points, a repeated time is a jump, constant after the
+    last point), and ``pile=[(x0, h0), ..., (0, hN)]`` an initial static pile (flat at h0 left of
+    its first point). ``rolling=[(x0, r0), ...]`` gives a rolling layer at t = 0 in the same
+    convention (a repeated x is a jump, r = 0 outside the points): each interval where it is > 0 is
+    a zone from the start, and with no ``r0`` or ``inflow`` nothing is poured (an avalanche
+    started by a pulse, docs/model.md §3.7). ``ThickFlow(..., theta_max=...)`` lets the pile stand
+    above theta_f. ``far=OpenEdge(at=-L)`` or ``far=ClosedWall(at=-L)`` ends the domain. The
+    run's number type is the model's: with an exact model every time, place and value is a
+    Fraction (or a ``QuadraticSurd`` once a law needs a square root), and a float passed in raises
+    TypeError.
 
     Parameters
     ----------
@@ -159,6 +172,7 @@ class Simulation:
                  inflow: Iterable[tuple[Number, Number]] | None = None,
                  pile: Iterable[tuple[Number, Number]] | None = None,
                  far: OpenEdge | ClosedWall | None = None,
+                 rolling: Iterable[tuple[Number, Number]] | None = None,
                  check: bool = False, history: bool = False, fast: bool = True) -> None:
         if not isinstance(model, ThickFlow):
             raise TypeError(f"model must be a ThickFlow (got {model!r}); "
@@ -166,11 +180,24 @@ class Simulation:
         zero = model.zero
         pts = pile_points(model, pile) if pile is not None else [(zero, zero, zero)]
         far_owner = far_boundary(model, far, pts)
+        layers = rolling_layers(model, rolling, pts, far_owner) if rolling is not None else None
+        if layers is not None and r0 is None and inflow is None:
+            inflow = [(0, 0)]                          # an avalanche started by a pulse: nothing poured
         r0_of_t = inflow_function(model, r0=r0, inflow=inflow)
         self._setup(model, inflow=r0_of_t, initial=PiecewiseLinear(pts), ground=StaticProfile(pts), far=far_owner,
-                    time=zero, count=0, mass0=None, check=check, fast=fast, history=history)
+                    time=zero, count=0, mass0=None, check=check, fast=fast and layers is None, history=history,
+                    rolling=None if layers is None else (min(z[0][0] for z in layers),
+                                                          max(max(a, b) for z in layers for _, a, b in z)))
         state = self._state
-        if r0_of_t.right(zero) > 0 or r0_of_t.slope(zero) > 0:
+        if layers is not None:
+            try:
+                touched = start_layers(state, layers)
+            except UnsupportedRegimeError as exc:
+                raise exc.at(zero, None) from None
+            self._reschedule(touched)
+            self._cache = None
+            self._mass0 = self.mass()
+        if state.wall_zone is None and (r0_of_t.right(zero) > 0 or r0_of_t.slope(zero) > 0):
             try:
                 _, touched = state.schedule.birth(state, zero)
             except UnsupportedRegimeError as exc:
@@ -181,7 +208,7 @@ class Simulation:
     @classmethod
     def blank(cls, model: ThickFlow, *, inflow: PiecewiseLinear, initial: PiecewiseLinear,
               ground: StaticProfile, far: Any, time: Value, count: int, mass0: Value,
-              check: bool = False, fast: bool = True) -> Simulation:
+              check: bool = False, fast: bool = True, rolling: tuple[Any, Any] | None = None) -> Simulation:
         """A simulation at ``time`` with this scenario and ground but no zone yet.
 
         This is how a checkpoint is read back: ``io.from_json`` builds the blank simulation, then
@@ -205,6 +232,8 @@ class Simulation:
             The mass at t = 0.
         check, fast : bool, optional
             As for ``Simulation``.
+        rolling : (x, r) or None, optional
+            ``(lowest x, largest r)`` of the run's initial rolling layer, if it had one.
 
         Returns
         -------
@@ -223,17 +252,38 @@ class Simulation:
         """
         sim = cls.__new__(cls)
         sim._setup(model, inflow=inflow, initial=initial, ground=ground, far=far, time=time, count=count,
-                   mass0=mass0, check=check, fast=fast)
+                   mass0=mass0, check=check, fast=fast, rolling=rolling)
+        if rolling is not None:
+            sim._state.start_low = rolling[0]
         return sim
 
-    def _setup(self, model, *, inflow, initial, ground, far, time, count, mass0, check, fast, history=False):
+    @property
+    def initial_layer(self) -> tuple[Value, Value] | None:
+        """``(lowest x, largest r)`` of the rolling layer at t = 0, or None when the run started with
+        nothing rolling (docs/model.md §3.7).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> m = ThickFlow(F(3, 10), 1, F(1, 2))
+        >>> Simulation(m, rolling=[(-2, 0), (-1, 1), (0, 0)]).initial_layer
+        (Fraction(-2, 1), Fraction(1, 1))
+        >>> Simulation(m, r0=1).initial_layer is None
+        True
+        """
+        layer: tuple[Value, Value] | None = self._rolling
+        return layer
+
+    def _setup(self, model, *, inflow, initial, ground, far, time, count, mass0, check, fast, history=False,
+               rolling=None):
         """Set every field of a simulation with no zone yet (a new run, or one read from a checkpoint)."""
         self.model = model
         self.exact = model.exact
-        scales = run_scales(model, inflow, initial.points or [(model.zero, model.zero, model.zero)], far)
+        scales = run_scales(model, inflow, initial.points or [(model.zero, model.zero, model.zero)], far, rolling)
         self.policy = model.policy.for_run(**scales)
         self._state = RunState(model, self.policy, inflow=inflow, initial=initial, ground=ground, far=far,
                                track=history)
+        self._rolling = rolling
         self.time = time
         self._check_each = bool(check)
         self.history = [] if history else None

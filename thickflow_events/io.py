@@ -131,7 +131,8 @@ def to_json(sim: Simulation) -> str:
         "version": VERSION,
         "mode": m.mode,
         "backend": m.backend,
-        "model": {"v": _num(m.v), "v_u": _num(m.v_u), "theta_f": _num(m.theta_f)},
+        "model": {"v": _num(m.v), "v_u": _num(m.v_u), "theta_f": _num(m.theta_f),
+                  **({"theta_max": _num(m.theta_max)} if m.metastable else {})},
         "inflow": {"points": [[_num(p) for p in pt] for pt in state.inflow.points],
                    "constant": _num(state.inflow.constant_left), "done": _num(state.schedule.done)},
         "initial": {"points": [[_num(p) for p in pt] for pt in state.initial.points],
@@ -142,6 +143,7 @@ def to_json(sim: Simulation) -> str:
         "time": _num(sim.time),
         "count": sim.event_count,
         "mass0": _num(sim.initial_mass),
+        **({"rolling": [_num(v) for v in sim.initial_layer]} if sim.initial_layer is not None else {}),
         "options": {"check": sim.options["check"], "fast": sim.options["fast"]},
         "zones": [{"up": _family(z.up), "down": _family(z.down), "lower": _edge(z.lower),
                    "upper": "wall" if state.is_wall(z.upper) else _edge(z.upper)} for z in state.zones],
@@ -394,6 +396,8 @@ def from_json(cls: type[Simulation], text: str) -> Simulation:
     rd = _Reader(mode)
     mdl = _get(data, "model", "model", dict)
     params = {k: rd.num(_get(mdl, k, f"model.{k}"), f"model.{k}") for k in ("v", "v_u", "theta_f")}
+    if "theta_max" in mdl:                        # metastable piles (docs/model.md §3.7); theta_f otherwise
+        params["theta_max"] = rd.num(mdl["theta_max"], "model.theta_max")
     backend = data.get("backend", "fractions")
     if backend not in ("fractions", "gmpy2"):
         raise ValueError(f"checkpoint field backend must be 'fractions' or 'gmpy2' (got {backend!r})")
@@ -419,10 +423,17 @@ def from_json(cls: type[Simulation], text: str) -> Simulation:
     count = _get(data, "count", "count", int)
     if count < 0:
         raise ValueError(f"checkpoint field count must be >= 0 (got {count})")
+    rolling = None
+    if "rolling" in data:                        # the initial rolling layer's (lowest x, largest r)
+        pair = _get(data, "rolling", "rolling", list)
+        if len(pair) != 2:
+            raise ValueError(f"checkpoint field rolling must be [lowest x, largest r] (got {pair!r})")
+        rolling = (rd.num(pair[0], "rolling[0]"), rd.num(pair[1], "rolling[1]"))
     sim = cls.blank(model, inflow=inflow, initial=initial, ground=static, far=far,
                     time=rd.num(_get(data, "time", "time"), "time"), count=count,
                     mass0=rd.num(_get(data, "mass0", "mass0"), "mass0"),
-                    check=bool(options.get("check", False)), fast=bool(options.get("fast", True)))
+                    check=bool(options.get("check", False)), fast=bool(options.get("fast", True)),
+                    rolling=rolling)
     state = sim.state
     done = rd.num(_get(_get(data, "inflow", "inflow", dict), "done", "inflow.done"), "inflow.done")
     if not done <= sim.time:

@@ -445,8 +445,9 @@ class Scenario:
         >>> s.model.k, s.floated().model.exact
         (Fraction(10, 13), False)
         """
-        kw = {} if self.backend is None else {"backend": self.backend}
-        return ThickFlow(self.v, self.v_u, self.theta_f, exact=self.exact, **kw)
+        if self.backend is None:
+            return ThickFlow(self.v, self.v_u, self.theta_f, exact=self.exact)
+        return ThickFlow(self.v, self.v_u, self.theta_f, exact=self.exact, backend=self.backend)
 
     @property
     def kwargs(self) -> dict[str, Any]:
