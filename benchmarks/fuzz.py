@@ -16,7 +16,8 @@ and for the pair
   float refuses what exact runs   the exact run is ok, the float run is not
   float profile mismatch          relative L1 distance of r or of h > 1e-9 at the exact run's
                                   final time (computed exactly, in rationals, from the
-                                  breakpoints of the PiecewiseLinear profiles)
+                                  breakpoints of the PiecewiseLinear profiles; r's relative
+                                  to the size of its terms, r + k h)
   mass balance broken             exact: mass() + outflow() - mass(t=0) != inflow_mass()
 
 with up to 5 reproducer seeds per failing category (``--seeds 12,57`` replays chosen seeds and

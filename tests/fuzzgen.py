@@ -457,9 +457,12 @@ def l1_distance(f, g, a, b=0):
     return total
 
 
-def relative_l1(r_f, h_f, r_e, h_e, left=None, extra=()):
+def relative_l1(r_f, h_f, r_e, h_e, left=None, extra=(), k=0):
     """(rel_r, rel_h): L1 distances of the float profiles from the exact ones, each divided by
     the exact profile's L1 norm on the same interval (r's by h's norm when nothing rolls).
+
+    A float r is computed as ``R - k h`` (docs/model.md §2), so its rounding is that of its terms:
+    its distance is divided by the L1 norm of r plus k times that of h (``k = v_u / (v + v_u)``).
 
     With a far boundary, ``left`` is its x and the interval is [left, 0]: the problem ends there.
     Otherwise the interval runs from the leftmost breakpoint of the four profiles (or of the
@@ -472,7 +475,8 @@ def relative_l1(r_f, h_f, r_e, h_e, left=None, extra=()):
     size_r = l1_distance(r_e, _const(zero), a)
     size_h = l1_distance(h_e, _const(zero), a)
     out = []
-    for f, e, size in ((r_f, r_e, size_r or size_h), (h_f, h_e, size_h or size_r)):
+    terms_r = size_r + _exact(k) * size_h
+    for f, e, size in ((r_f, r_e, terms_r or size_h), (h_f, h_e, size_h or size_r)):
         size = size or F(1)
         if left is None:
             cl_f, cl_e = _exact(f.constant_left), _exact(e.constant_left)
@@ -677,8 +681,10 @@ def run_pair(tfe, seed, *, event_cap=EVENT_CAP, budget=20.0, scen=None):
             far = scen["kwargs"].get("far")
             extra = [scen["kwargs"]["pile"][0][0]] if "pile" in scen["kwargs"] else []
             try:
+                v, v_u, _ = scen["model"]
                 rel_r, rel_h = relative_l1(*fl["profiles"], *ex["profiles"],
-                                           left=None if far is None else far.at, extra=extra)
+                                           left=None if far is None else far.at, extra=extra,
+                                           k=v_u / (v + v_u))
             except Exception as exc:
                 rel_r = rel_h = math.inf
                 res["failures"]["float_mismatch"] = _short(

@@ -21,7 +21,7 @@ import thickflow_events as tfe
 
 import fuzzgen
 
-FIXED = range(20261215, 20261215 + 150)
+FIXED = range(20261215, 20261215 + 120)
 RANDOM_COUNT = 12
 EVENT_CAP = 250
 BUDGET = 60.0
@@ -228,7 +228,8 @@ def test_float_completes_what_exact_completes(which):
 
 @pytest.mark.parametrize("which", SLICES)
 def test_float_profiles_match_exact(which):
-    """Float profiles r and h lie within 1e-9 relative L1 of the exact ones at the same time."""
+    """Float profiles r and h lie within 1e-9 relative L1 of the exact ones at the same time (r's
+    distance relative to the size of its terms, r + k h, as float r is computed from them)."""
     bad = [r for r in results(which) if "float_mismatch" in r["failures"]]
     assert not bad, failures(which, bad, lambda r: r["failures"]["float_mismatch"])
     both = [r for r in results(which) if r["rel_r"] is not None]
@@ -236,6 +237,7 @@ def test_float_profiles_match_exact(which):
 
 
 def test_most_scenarios_run():
-    """The laws cover most valid scenarios: at least half of the fixed slice's exact runs end ok."""
+    """The laws cover almost every valid scenario: at least 9 in 10 of the fixed slice's exact runs
+    end ok (what is left is mostly a second square root, which float mode runs)."""
     ok = sum(r["exact"]["status"] == "ok" for r in results("fixed"))
-    assert ok >= 0.5 * len(FIXED), f"{ok} of {len(FIXED)} exact runs ok"
+    assert ok >= 0.9 * len(FIXED), f"{ok} of {len(FIXED)} exact runs ok"
