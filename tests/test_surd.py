@@ -79,3 +79,24 @@ def test_text_round_trip():
     assert QuadraticSurd.parse(str(x), F) == x
     with pytest.raises(ValueError):
         QuadraticSurd.parse("1/2", F)
+
+
+def test_a_run_takes_back_the_exact_surd_times_and_places_it_gives():
+    """An event time a + b sqrt(d) of a run born by a ramp goes back into run_until and an event
+    place into r(x) and h(x) exactly: a second run stopped there has processed exactly the events
+    up to it and has the same profiles; a float run takes the surd as its float."""
+    import thickflow_events as tfe
+    m = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+    ref = tfe.Simulation(m, inflow=[(0, 0), (1, 1)])
+    events = [ref.step() for _ in range(2)]
+    when, where = events[1].time, events[1].x
+    assert isinstance(when, QuadraticSurd) and ref.time == when
+    again = tfe.Simulation(m, inflow=[(0, 0), (1, 1)])
+    again.run_until(when)
+    assert again.time == when and again.event_count == 2
+    assert again.profiles() == ref.profiles()
+    x = where / 2 if where else -when / 10
+    assert again.r(x) == ref.r(x) and again.h(x) == ref.h(x) and again.r(x) > 0
+    floats = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), inflow=[(0, 0), (1, 1)])
+    floats.run_until(when)                           # (its second event may fall a rounding later)
+    assert floats.time == float(when) and isinstance(floats.time, float)

@@ -222,7 +222,13 @@ def to_mode(value: Number, mode: str, name: str, rational: Any = Fraction) -> Va
     Traceback (most recent call last):
     ...
     TypeError: t is a float (2.5) in an exact run; pass Fraction('2.5') instead
+
+    An exact number a + b sqrt(d) that a run gave (an event's time or place, in a run whose laws
+    needed a square root) is passed back as it is in exact mode, and as its float in float mode.
     """
+    from .surd import QuadraticSurd              # (here: surd.py imports errors.py, which imports this)
+    if isinstance(value, QuadraticSurd):
+        return value if mode == EXACT else float(value)
     kind = kind_of(value, name)
     if mode == EXACT:
         if kind == FLOAT:
