@@ -599,6 +599,9 @@ def run_mode(tfe, scen, *, until=None, event_cap=EVENT_CAP, same_time_cap=SAME_T
             while True:
                 if out["events"] >= event_cap:
                     out["capped"] = True
+                    nxt = sim.next_event_time()       # stop between two events, not at one: the
+                    if nxt is not None and nxt > sim.time:   # float run stops at the same time then
+                        sim.run_until((sim.time + nxt) / 2)
                     break
                 nxt = sim.next_event_time()
                 if nxt is None or nxt > target:
