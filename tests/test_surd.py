@@ -100,3 +100,18 @@ def test_a_run_takes_back_the_exact_surd_times_and_places_it_gives():
     floats = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), inflow=[(0, 0), (1, 1)])
     floats.run_until(when)                           # (its second event may fall a rounding later)
     assert floats.time == float(when) and isinstance(floats.time, float)
+
+
+@pytest.mark.parametrize("scale", [10**6, 10**10, 10**40])
+def test_the_float_of_a_surd_whose_terms_cancel_keeps_its_precision(scale):
+    """a + b sqrt(d) with a and b sqrt(d) nearly equal and opposite: its float is the correctly
+    rounded value (to 1 ulp, against 80-digit decimals), where adding the floats of the two terms
+    loses the digits they share."""
+    getcontext().prec = 120
+    a = F(int(Decimal(scale) * Decimal(2).sqrt())) + F(1, 3)
+    b = F(-scale)
+    x = QuadraticSurd(a, b, 2)
+    true = Decimal(a.numerator) / Decimal(a.denominator) + Decimal(b.numerator) * Decimal(2).sqrt()
+    assert abs(Decimal(float(x)) - true) <= abs(true) * Decimal(2) ** -52
+    naive = float(a) - float(-b) * 2 ** 0.5
+    assert abs(Decimal(naive) - true) > abs(true) * Decimal(2) ** -40, "the case is not one that cancels"

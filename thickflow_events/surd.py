@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import re
+from fractions import Fraction
 from typing import Any, Callable
 
 from .errors import UnsupportedRegimeError
@@ -349,7 +350,14 @@ class QuadraticSurd:
 
     def __float__(self):
         # b sqrt(d) as the root of b^2 d, whose float stays in range when d alone does not
-        return float(self.a) + math.copysign(math.sqrt(float(self.b * self.b * self.d)), float(self.b))
+        a, b = self.a, self.b
+        root = math.copysign(math.sqrt(float(b * b * self.d)), float(b))
+        if a == 0 or (a > 0) == (b > 0):
+            return float(a) + root                      # the two terms add: no cancellation
+        # they cancel: a + b sqrt(d) = (a^2 - b^2 d) / (a - b sqrt(d)), an exact numerator over a
+        # denominator whose terms add, so the float keeps its relative precision
+        num = a * a - b * b * self.d
+        return float(Fraction(int(num.numerator), int(num.denominator)) / Fraction(float(a) - root))
 
     def __repr__(self):
         return f"QuadraticSurd('{self.a}', '{self.b}', '{self.d}')"
