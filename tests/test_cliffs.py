@@ -129,6 +129,16 @@ TOL = {"tall": (0.3, 0.3), "low": (0.3, 0.35), "cell": (0.16, 0.04), "climb": (0
 FALL_HERE = 0.82
 
 
+def assert_agrees_with_the_grid(name, what, when):
+    """The grid's L1 errors of h and of r from the engine, summed over the scenario's times, fall
+    by FALL_HERE at each halving of dx and end below the scenario's tolerances."""
+    _, _, snaps = engine(name)
+    eh, er = grid_errors(name, snaps)
+    print(f"\n{what}: L1 h {eh}, r {er}")
+    assert_converges(eh, TOL[name][0], f"{what}: L1 of h summed over {when}", fall=FALL_HERE)
+    assert_converges(er, TOL[name][1], f"{what}: L1 of r summed over {when}", fall=FALL_HERE)
+
+
 # --- the foot of a cliff -------------------------------------------------------------------------
 
 def test_a_front_stops_at_the_foot_of_a_cliff_until_the_deposit_reaches_its_top():
@@ -154,11 +164,7 @@ def test_a_front_stops_at_the_foot_of_a_cliff_until_the_deposit_reaches_its_top(
 def test_the_foot_of_a_cliff_agrees_with_the_grid():
     """Before, at and after the foot fills, the grid (which only sees an h with a jump) converges to
     the engine."""
-    _, _, snaps = engine("tall")
-    eh, er = grid_errors("tall", snaps)
-    print(f"\ncliff foot: L1 h {eh}, r {er}")
-    assert_converges(eh, TOL["tall"][0], "cliff foot: L1 of h summed over t = 11 .. 30", fall=FALL_HERE)
-    assert_converges(er, TOL["tall"][1], "cliff foot: L1 of r summed over t = 11 .. 30", fall=FALL_HERE)
+    assert_agrees_with_the_grid("tall", "cliff foot", "t = 11 .. 30")
 
 
 # --- a jump that overtops a cliff ----------------------------------------------------------------
@@ -180,11 +186,7 @@ def test_a_jump_that_overtops_a_cliff_goes_on_and_leaves_a_step_of_its_height():
 
 
 def test_an_overtopped_cliff_agrees_with_the_grid():
-    _, _, snaps = engine("low")
-    eh, er = grid_errors("low", snaps)
-    print(f"\ncliff overtopped: L1 h {eh}, r {er}")
-    assert_converges(eh, TOL["low"][0], "overtopped cliff: L1 of h summed over t = 3 .. 25", fall=FALL_HERE)
-    assert_converges(er, TOL["low"][1], "overtopped cliff: L1 of r summed over t = 3 .. 25", fall=FALL_HERE)
+    assert_agrees_with_the_grid("low", "overtopped cliff", "t = 3 .. 25")
 
 
 # --- a step of h that reaches a tail ---------------------------------------------------------------
@@ -206,11 +208,7 @@ def test_a_closed_cell_whose_pouring_stops_freezes_against_its_wall_keeping_the_
 
 
 def test_a_step_reaching_a_tail_agrees_with_the_grid():
-    _, _, snaps = engine("cell")
-    eh, er = grid_errors("cell", snaps)
-    print(f"\nstep meets tail: L1 h {eh}, r {er}")
-    assert_converges(eh, TOL["cell"][0], "step meets a tail: L1 of h summed over t = 12, 15.5, 20", fall=FALL_HERE)
-    assert_converges(er, TOL["cell"][1], "step meets a tail: L1 of r summed over t = 12, 15.5, 20", fall=FALL_HERE)
+    assert_agrees_with_the_grid("cell", "step meets a tail", "t = 12, 15.5, 20")
 
 
 # --- a step of h that climbs with a zone's lower edge -------------------------------------------
@@ -239,11 +237,7 @@ def test_a_step_climbs_with_the_edge_of_the_part_above_a_detachment_and_the_cell
 
 
 def test_a_step_climbing_with_an_edge_agrees_with_the_grid():
-    _, _, snaps = engine("climb")
-    eh, er = grid_errors("climb", snaps)
-    print(f"\nstep climbing with an edge: L1 h {eh}, r {er}")
-    assert_converges(eh, TOL["climb"][0], "climbing step: L1 of h summed over t = 7 .. 12", fall=FALL_HERE)
-    assert_converges(er, TOL["climb"][1], "climbing step: L1 of r summed over t = 7 .. 12", fall=FALL_HERE)
+    assert_agrees_with_the_grid("climb", "climbing step", "t = 7 .. 12")
 
 
 def test_a_jump_that_a_closed_wall_cannot_hold_leaves_it_with_a_climbing_step_and_the_pour_restarts():
@@ -266,11 +260,7 @@ def test_a_jump_that_a_closed_wall_cannot_hold_leaves_it_with_a_climbing_step_an
 
 
 def test_a_closed_wall_left_with_a_climbing_step_agrees_with_the_grid():
-    _, _, snaps = engine("wall")
-    eh, er = grid_errors("wall", snaps)
-    print(f"\nclosed wall left with a climbing step: L1 h {eh}, r {er}")
-    assert_converges(eh, TOL["wall"][0], "closed wall left climbing: L1 of h summed over t = 6 .. 20", fall=FALL_HERE)
-    assert_converges(er, TOL["wall"][1], "closed wall left climbing: L1 of r summed over t = 6 .. 20", fall=FALL_HERE)
+    assert_agrees_with_the_grid("wall", "closed wall left climbing", "t = 6 .. 20")
 
 
 # --- negative controls: a wrong variant of each law fails its comparison ---------------------------
