@@ -74,3 +74,13 @@ def test_quickstart_commands_are_what_ci_runs():
     assert commands == ["pip install . && thickflow run", "pip install '.[test]' && pytest"]
     ci = ci.replace(" --quiet", "").replace(" > /dev/null", "")
     assert "python3 -m venv" in ci and all(c in ci for c in commands)
+
+
+def test_the_transitions_table_names_every_event_kind():
+    """The README's table of supported transitions names each EventKind exactly once."""
+    import re
+    from thickflow_events import EventKind
+    table = README.split("## Supported transitions", 1)[1].split("\n## ", 1)[0]
+    named = [k for row in table.splitlines() if row.startswith("| ") and "`" in row
+             for k in re.findall(r"`([A-Za-z_]+)`", row.split("|")[2])]
+    assert sorted(named) == sorted(k.value for k in EventKind)
