@@ -296,3 +296,25 @@ def test_a_wrong_law_at_a_rise_of_the_ground_fails_the_comparison(monkeypatch, n
     with pytest.raises(AssertionError):
         assert_converges(eh, tol_h, "wrong law: L1 of h", fall=FALL_HERE)
         assert_converges(er, tol_r, "wrong law: L1 of r", fall=FALL_HERE)
+
+
+@pytest.mark.parametrize("kwargs, until", [
+    # the inflow changes at t = 5, the instant the regime-A front reaches the cliff at -3/2
+    (dict(inflow=[(0, 1), (5, 1), (6, 2)], pile=[(-4, F(3, 10)), (F(-3, 2), F(3, 10)), (F(-3, 2), 0), (0, 0)]), 8),
+    # a detachment in a closed cell at the instant a front reaches a cliff
+    (dict(inflow=[(0, 2), (3, 1)], pile=[(-4, F(1, 10)), (-F(7, 2), F(1, 10)), (-F(7, 2), 0), (0, 0)],
+          far=tfe.ClosedWall(at=-4)), 20),
+])
+def test_a_front_that_reaches_a_cliff_as_another_event_fires_still_stops_there(kwargs, until):
+    """A front re-certified at the instant it stands at a cliff's foot (the same slope on both sides
+    of the cliff) still reads the cliff: it stops there; it never rolls into the pile, which would
+    lose grains."""
+    sim = tfe.Simulation(PAPER, check=True, **kwargs)
+    events = []
+    while sim.next_event_time() is not None and sim.next_event_time() <= until:
+        events.append(sim.step())
+    sim.run_until(until)
+    assert any(e.kind.value == "front_at_cliff" for e in events)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+    r, h = sim.profiles()
+    assert (h - sim.initial_pile).min() >= 0

@@ -482,8 +482,11 @@ class Front(Boundary):
                 if when is not None:
                     best = _earlier(best, (when, K.UPHILL_AT_FRONT), pol)
         if self.regime is not Regime.RETREAT:
-            if self.ahead is not None and not pol.same(g_slope, self.ahead, "slope"):
-                best = (t, K.FRONT_AT_STATIC_BREAK)          # it sits on a break it has not yet read
+            if ((self.ahead is not None and not pol.same(g_slope, self.ahead, "slope"))
+                    or self.cliff_top(state, t, x) is not None):
+                # it sits on a break it has not yet read: a new slope, or a cliff (the same slope
+                # on both sides, but the ground ahead stands above the zone)
+                best = (t, K.FRONT_AT_STATIC_BREAK)
             elif nxt is not None and self.speed < 0:
                 when = meeting_time(x, self.speed, nxt, m.zero, t, pol.slack("t", t))
                 if when is not None:
