@@ -179,3 +179,18 @@ def test_float_checkpoints_of_fuzz_scenarios_load():
             assert again.next_event_time() == sim.next_event_time()
             taken += 1
     assert taken >= 100
+
+
+@pytest.mark.parametrize("kwargs, stop_after", [
+    (dict(inflow=[(0, 1), (2, 1), (2, 0)]), "pouring_stopped"),       # front and tail both anchored at x = 0
+    (dict(inflow=[(0, 1), (10, 0)], far=tfe.ClosedWall(at=-2)), "pouring_stopped"),   # after a climbing step
+    (dict(inflow=[(0, 1), (10, 0)], far=tfe.ClosedWall(at=-2)), "front_at_closed_wall"),
+])
+def test_a_checkpoint_taken_where_two_edges_share_an_anchor_resumes_the_same_events(kwargs, stop_after):
+    """Edges whose saved anchors coincide (a front anchored at the wall since it was born and a
+    tail just left there) reload with the speeds of their laws, not as a zone of no width."""
+    sim = tfe.Simulation(PAPER, **kwargs)
+    while sim.step().kind.value != stop_after:
+        pass
+    again = tfe.Simulation.from_json(sim.to_json())
+    assert [(e.kind, e.time, e.x) for e in again.run_events(12)] == [(e.kind, e.time, e.x) for e in sim.run_events(12)]

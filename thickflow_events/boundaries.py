@@ -269,6 +269,11 @@ class Boundary:
         """The speed the laws give this boundary now (a wall or an edge stands still)."""
         return state.model.zero
 
+    def regime_speed(self, state):
+        """The speed its law gives from its regime and its zone's slopes alone, whether or not its
+        zone has any width left (``law_speed`` without that rule)."""
+        return self.law_speed(state, None)
+
     def steady_certificate(self, state, t):
         """A certificate this lower edge adds to its zone's interior ones (None by default)."""
         return None
@@ -435,6 +440,10 @@ class Front(Boundary):
         z = self.zone
         if z.is_spent(state, t):
             return z.upper.speed
+        return self.regime_speed(state)
+
+    def regime_speed(self, state):
+        z = self.zone
         ahead = self.ahead if self.ahead is not None else state.model.zero
         return laws.front_speed(state.model, self.regime, z.up.offset(0), z.down.offset(0), ahead)
 
@@ -624,6 +633,10 @@ class Tail(Boundary):
         z = self.zone
         if z.is_spent(state, t):
             return z.lower.speed
+        return self.regime_speed(state)
+
+    def regime_speed(self, state):
+        z = self.zone
         return laws.tail_speed(state.model, self.regime, z.up.offset(-1), z.down.offset(-1))
 
     def certificate(self, state, t):

@@ -319,6 +319,12 @@ def _derive(sim, zones, field_of):
         r = far.edge_r(state, far.since)
         if not sim.policy.same(far.r_since, r, "r"):
             raise ValueError(f"checkpoint field far.outflow.r = {far.r_since}: r at the edge was {r} then")
+    # first the speeds of the regimes: whether a zone has width left is read from its edges'
+    # places now, which need their speeds (the saved anchors carry none)
+    for z in zones:
+        for edge in (z.lower, z.upper):
+            if edge is not state.far and not state.is_wall(edge):
+                edge.speed = edge.regime_speed(state)
     for z, f in zip(zones, field_of):
         for end, edge, role in ((0, z.lower, "lower"), (-1, z.upper, "upper")):
             if edge is state.far or state.is_wall(edge):
