@@ -224,3 +224,22 @@ def test_next_event_time_never_reports_an_event_that_changes_nothing():
                 if ev is None:
                     break
                 assert ev.time >= when and (sim.exact is False or ev.time == when)
+
+
+def test_a_step_reaching_the_wall_as_r0_drops_is_one_instant_not_a_zero_in_the_past():
+    """The step a closed wall reflected reaches the inflow wall at t = 26/3, the instant r0 drops
+    from 2 to 1/2. Between the two events of that instant r is negative next to the wall; the
+    zone's certificate must not put a zero in the past there (it used to fail an assertion). The
+    run goes on with every invariant and the exact mass, and the float run ends on the same
+    profiles."""
+    import fuzzgen
+    schedule = [(0, 2), (F(26, 3), 2), (F(26, 3), F(1, 2))]
+    sim = tfe.Simulation(PAPER, inflow=schedule, far=tfe.ClosedWall(at=-2), check=True)
+    with no_hang():
+        sim.run_until(40)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+    floats = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), inflow=[(float(t), float(q)) for t, q in schedule],
+                            far=tfe.ClosedWall(at=-2.0))
+    floats.run_until(40.0)
+    rel_r, rel_h = fuzzgen.relative_l1(*floats.profiles(), *sim.profiles(), left=-2, k=PAPER.k)
+    assert rel_r < 1e-12 and rel_h < 1e-12

@@ -214,6 +214,8 @@ class Zone:
         the break leaves the zone (None: never). In float mode the bound is lowered by the
         rounding of a decay time, so that a zero within rounding of it is still followed.
         """
+        if end is not None and end <= t:
+            return                            # it meets an edge now: its r is that edge's to read
         if floor > 0:
             if not fall < 0:
                 return                                        # r never falls to 0 on this break
@@ -242,6 +244,10 @@ class Zone:
             crossing = nxt is not None and (end is None or nxt < end)
             stop = nxt if crossing else end
             hit = decay_time(tc, r, rate)
+            if hit is not None and hit < tc:
+                # r < 0 already: a state between two events of one instant (a step reaching the
+                # wall as r0 drops); now, and the event still to come at this instant re-certifies
+                hit = tc
             doubt = pol.doubt(magnitude, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
                     end is None or hit < end - pol.slack("t", end) - doubt):
