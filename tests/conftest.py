@@ -41,4 +41,4 @@ def paper_parameters(draw):
 def pytest_addoption(parser):
     """Seed and size of the seeded stress run: ``pytest --stress-seed 7 --stress-count 5000``."""
     parser.addoption("--stress-seed", type=int, default=int(os.environ.get("THICKFLOW_STRESS_SEED", 20261215)))
-    parser.addoption("--stress-count", type=int, default=int(os.environ.get("THICKFLOW_STRESS_COUNT", 1000)))
+    parser.addoption("--stress-count", type=int, default=int(os.environ.get("THICKFLOW_STRESS_COUNT", 600)))

@@ -81,7 +81,8 @@ def classify(seed):
 
 @pytest.mark.slow
 def test_seeded_stress(request):
-    """Thousands of random scenarios: every one runs checked, or says unsupported, or rejects bad input."""
+    """Hundreds of random scenarios (``--stress-count``, 600 by default): every one runs checked, or
+    says unsupported, or rejects bad input."""
     seed0 = request.config.getoption("--stress-seed")
     count = request.config.getoption("--stress-count")
     tally = Counter()
