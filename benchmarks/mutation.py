@@ -41,6 +41,7 @@ FAST_TESTS = [
     "tests/test_invariants.py",
     "tests/test_check_invariants.py",
     "tests/test_laws_pde.py",
+    "tests/test_cliffs.py",
 ]
 
 #: Operators whose mutants raise TypeError on any Fraction: not worth a test run each.

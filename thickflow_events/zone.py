@@ -22,7 +22,6 @@ from __future__ import annotations
 
 from . import laws
 from .boundaries import Front, Tail, land_on_ground
-from .errors import UnsupportedRegimeError
 from .events import EventKind, Fired, Regime
 from .kinematics import decay_time
 
