@@ -160,6 +160,12 @@ def _collapse(state, edge, end, t, x, h):
     return x_b
 
 
+def _is_cliff(state, t, ground, h):
+    """True when static ground at height ``ground`` stands above a zone's surface ``h`` beside it,
+    beyond rounding: a cliff, which no grain passes (docs/model.md §3.2)."""
+    return ground - h > state.r_slack(h, t)
+
+
 def _overtops(state, z, x, t, top):
     """True when the grains at the zone's lower end x, stopped there, would stand at least as high
     as ``top``: h = R / k with r = 0 (docs/model.md §3.2, §3.5)."""
@@ -399,7 +405,7 @@ class Front(Boundary):
             self.trail = (x, h, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(0), s), "retreating front", x))
             return emitted, touched
         continuous = True
-        if g_val - h > state.r_slack(h, t):
+        if _is_cliff(state, t, g_val, h):
             # A cliff stands ahead. Only a jump of r that fills it to the top can go on over it at
             # once, leaving a step of h behind (docs/model.md §3.2); a front that reaches a cliff
             # without one is stopped at its foot (``CliffFoot``, by ``fire``).
@@ -425,10 +431,8 @@ class Front(Boundary):
     def cliff_top(self, state, t, x):
         """The top of the cliff whose foot the front stands at (at x), or None: the static ground
         ahead, when it stands above the zone's surface."""
-        z = self.zone
-        g_val, _, _ = state.static_ahead(state.below(z), x)
-        h = z.h_at(state.model, x, t, 0)
-        return g_val if g_val - h > state.r_slack(h, t) else None
+        g_val, _, _ = state.static_ahead(state.below(self.zone), x)
+        return g_val if _is_cliff(state, t, g_val, self.zone.h_at(state.model, x, t, 0)) else None
 
     def law_trail_slope(self, state, t):
         """The slope of the ground it lays while it retreats, by its law (docs/model.md §3.2)."""
@@ -492,7 +496,7 @@ class Front(Boundary):
                     best = _earlier(best, (when, K.UPHILL_AT_FRONT), pol)
         if self.regime is not Regime.RETREAT:
             if ((self.ahead is not None and not pol.same(g_slope, self.ahead, "slope"))
-                    or self.cliff_top(state, t, x) is not None):
+                    or _is_cliff(state, t, g_val, z.h_at(m, x, t, 0))):
                 # it sits on a break it has not yet read: a new slope, or a cliff (the same slope
                 # on both sides, but the ground ahead stands above the zone)
                 best = (t, K.FRONT_AT_STATIC_BREAK)

@@ -140,7 +140,7 @@ def check_invariants(sim: Simulation) -> None:
 
     far = state.far
     # steps of h arise where grains are stopped: at a closed wall, or at the foot of a cliff
-    closed = (far is not None and far.cell_period(m) is not None) or bool(state.initial.jumps)
+    steps = (far is not None and far.cell_period(m) is not None) or bool(state.initial.jumps)
 
     # --- event times ---------------------------------------------------------------------------
     seen = _SEEN.get(sim)
@@ -191,7 +191,7 @@ def check_invariants(sim: Simulation) -> None:
                 x = fam.x_of(q, t)
                 if not x_lo - tol("x", x) <= x <= x_hi + tol("x", x):
                     _fail("characteristics", f"{where}: a break at {x} is outside its zone [{x_lo}, {x_hi}]", t, x)
-                if fam is z.up and not closed:
+                if fam is z.up and not steps:
                     jump = fam.jump(j)
                     size = abs(fam.value(j, q))
                     if abs(jump) > tol("r", size):
@@ -235,7 +235,7 @@ def check_invariants(sim: Simulation) -> None:
         if laws.above_static_limit(m, slope) > tol("slope", m.theta_max):
             limit = f"theta_max = {m.theta_max}" if m.metastable else f"theta_f = {m.theta_f}"
             _fail("slopes", f"h has slope {slope} on [{xa}, {xb}], above {limit}", t, xa)
-    if not closed and sim.exact:
+    if not steps and sim.exact:
         cliffs = set(state.initial.jumps)
         for x in h.jumps:
             if x not in cliffs:

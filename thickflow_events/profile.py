@@ -117,19 +117,19 @@ def static_between(state: RunState, a: Any, b: Any, below: Any, above: Any) -> l
     ta = below.trail[0] if below is not None and below.trail is not None else None
     tb = above.trail[0] if above is not None and above.trail is not None else None
 
-    def value(x, side):
+    def value(x, left):
         # a trail's start is on it from one side only: the ground beyond may step there (a cliff
         # that a step of h left where it stopped, docs/model.md §3.3)
-        if ta is not None and (x < ta or (x == ta and side == "left")):
+        if ta is not None and (x < ta or (x == ta and left)):
             return below.trail_height(x)
-        if tb is not None and (x > tb or (x == tb and side == "right")):
+        if tb is not None and (x > tb or (x == tb and not left)):
             return above.trail_height(x)
-        return g.value_left(x) if side == "left" else g.value_right(x)
+        return g.value_left(x) if left else g.value_right(x)
 
     xs = {b} if a is None else {a, b}
     xs.update(x for x in g.xs if (a is None or a < x) and x < b)
     xs.update(x for x in (ta, tb) if x is not None and (a is None or a < x) and x < b)
-    return [(x, value(x, "left"), value(x, "right")) for x in sorted(xs)]
+    return [(x, value(x, True), value(x, False)) for x in sorted(xs)]
 
 
 def build_profiles(state: RunState, t: Any) -> tuple[PiecewiseLinear, PiecewiseLinear]:
