@@ -843,6 +843,9 @@ def sec_cli(rep, args, cfg):
     repeats = cfg["repeats"]
     rep.section(f"8. the command line: {n:,} float events to csv against a step() loop (CPU of whole processes)")
     out = rep.results["cli"] = {"events": n}
+    writer = "orjson (the extra 'fast')" if importlib.util.find_spec("orjson") else "repr (no orjson: the extra 'fast' is not installed)"
+    out["writer"] = writer
+    rep.line(f"the rows are written by {writer}")
     with tempfile.TemporaryDirectory() as tmp:
         csv_path = os.path.join(tmp, "f.csv")
         loop = [sys.executable, "-c", _LOOP, str(n)]

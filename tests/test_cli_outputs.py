@@ -69,6 +69,35 @@ def test_json_holds_every_event_and_the_summary(capsys, tmp_path):
     assert data["summary"]["events"] == 300 and data["summary"]["paper"]["stall_positions"]["equal"] == 150
 
 
+@pytest.mark.parametrize("fmt", ["csv", "json"])
+@pytest.mark.parametrize("argv", [
+    ["--events", "2000"],
+    ["--events", "400", "--pile=-3:0,0:1.2", "--inflow", "0:1,7.5:0,9:0.5", "--far", "wall:-4"],
+])
+def test_orjson_export_equals_the_repr_export(capsys, tmp_path, monkeypatch, fmt, argv):
+    """With orjson (the extra 'fast') a float run's csv and json rows read back to exactly the
+    floats, Nones and kinds that the repr writer gives: same rows, same values, bit for bit."""
+    orjson = pytest.importorskip("orjson")
+    import thickflow_events.cli as cli_module
+
+    def export(module):
+        monkeypatch.setattr(cli_module, "_orjson", module)
+        path = tmp_path / f"events-{module is None}.{fmt}"
+        code, _, _ = run(capsys, "run", "--float", "--format", fmt, "-o", str(path), *argv)
+        assert code == 0
+        if fmt == "json":
+            return [tuple(e.values()) for e in json.loads(path.read_text())["events"]]
+        return [tuple(None if v == "" else v if k == "kind" else float(v) for k, v in r.items())
+                for r in csv.DictReader(path.read_text().splitlines())]
+
+    fast, slow = export(orjson), export(None)
+    assert len(fast) == len(slow) > 100 and fast == slow
+    if len(argv) > 2:                                 # empty cells: no slope emitted, nothing rolling
+        assert any(None in r for r in slow)
+    reprs = [repr(r[2]) for r in slow]                   # the negative control: a perturbed float differs
+    assert [repr(r[2] + r[2] * 2.0 ** -52) for r in fast] != reprs
+
+
 def test_table_says_how_many_rows_it_leaves_out(capsys):
     """The human table shows the two ends and the number of events between them."""
     code, out, _ = run(capsys, "run", "--float", "--events", "1000")

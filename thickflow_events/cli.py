@@ -49,6 +49,11 @@ if TYPE_CHECKING:                      # the engine imports numpy: loaded only w
     from .engine import Simulation
     from .model import ThickFlow
 
+try:                                   # the extra 'fast': exports written about twice as fast
+    import orjson as _orjson
+except ImportError:                    # pragma: no cover - the exports fall back to repr
+    _orjson = None
+
 __all__ = ["main"]
 
 Number = Union[Fraction, float]
@@ -679,6 +684,12 @@ class _CsvOut:
 
     def events(self, batch: list[Event]) -> None:
         """Write a batch of event rows at once."""
+        fast = _fast_json(batch)
+        if fast is not None:
+            # [[1,"front_a_to_b",2.5,-2.6,null,-0.13],[...]] -> one row per event, None empty.
+            self.write(fast[2:-2].replace(b"],[", b"\n").replace(b'"', b"").replace(b"null", b"")
+                       .decode("ascii") + "\n")
+            return
         # No cell needs quoting: kinds are identifiers and numbers print as 13/5 or 2.6 (format()
         # of a Fraction is its p/q, of a float its repr).
         self.write("".join([f"{e.index},{e.kind._value_},{e.time},{e.x},"
@@ -688,6 +699,24 @@ class _CsvOut:
     def finish(self, summary: dict[str, Any], text: str) -> None:
         """Nothing to add: a CSV export holds the events only."""
         pass
+
+
+def _fast_json(batch: list[Event]) -> bytes | None:
+    """A float batch's events as the JSON array of their rows ``[n, kind, time, x, emitted,
+    front_speed]``, written by orjson (the extra ``fast``), or None: without orjson, for an empty
+    batch, or when a value is not a float, an int or None (an exact run's rationals).
+
+    orjson writes each float in its shortest round-trip form, as ``repr`` does (``1e-5`` may read
+    ``0.00001``: the same float), about twenty times faster; a float run's events are finite (the
+    model refuses non-finite input and the number policy keeps them so), and no kind's name holds
+    a comma, a quote or ``null``, so the array maps onto CSV and JSON rows by text alone.
+    """
+    if _orjson is None or not batch or isinstance(batch[0].time, Fraction):
+        return None
+    try:
+        return _orjson.dumps([(e.index, e.kind._value_, e.time, e.x, e.emitted, e.front_speed) for e in batch])
+    except TypeError:                   # a value orjson cannot write: the exact path writes it
+        return None
 
 
 def _jnum(value: Any) -> str:
@@ -720,8 +749,17 @@ class _JsonOut:
 
     def events(self, batch: list[Event]) -> None:
         """Write a batch of events."""
-        for ev in batch:
-            self.event(ev)
+        fast = _fast_json(batch)
+        if fast is None:
+            for ev in batch:
+                self.event(ev)
+            return
+        # [[n,kind,time,x,emitted,front_speed],...] -> {"n": n, "kind": kind, ...} objects.
+        rows = fast[2:-2].decode("ascii").split("],[")
+        objects = [f'{{"n": {n}, "kind": {k}, "time": {t}, "x": {x}, "emitted": {e}, "front_speed": {f}}}'
+                   for n, k, t, x, e, f in [row.split(",") for row in rows]]
+        self.fh.write(self.sep + ",\n ".join(objects))
+        self.sep = ",\n "
 
     def finish(self, summary: dict[str, Any], text: str) -> None:
         """Close the ``events`` list and write the summary."""
