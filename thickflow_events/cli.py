@@ -49,6 +49,7 @@ if TYPE_CHECKING:                      # the engine imports numpy: loaded only w
     from .engine import Simulation
     from .model import ThickFlow
 
+_orjson: Any
 try:                                   # the extra 'fast': exports written about twice as fast
     import orjson as _orjson
 except ImportError:                    # pragma: no cover - the exports fall back to repr
@@ -714,9 +715,10 @@ def _fast_json(batch: list[Event]) -> bytes | None:
     if _orjson is None or not batch or isinstance(batch[0].time, Fraction):
         return None
     try:
-        return _orjson.dumps([(e.index, e.kind._value_, e.time, e.x, e.emitted, e.front_speed) for e in batch])
+        data: bytes = _orjson.dumps([(e.index, e.kind._value_, e.time, e.x, e.emitted, e.front_speed) for e in batch])
     except TypeError:                   # a value orjson cannot write: the exact path writes it
         return None
+    return data
 
 
 def _jnum(value: Any) -> str:

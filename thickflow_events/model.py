@@ -119,10 +119,11 @@ class ThickFlow:
         derived = laws.derived_constants(vals["v"], vals["v_u"], vals["theta_f"])
         policy = (ExactPolicy() if mode == EXACT
                   else FloatPolicy(slope=vals["theta_f"], speed=vals["v"] + vals["v_u"]))
-        for name, value in (*vals.items(), *derived.items(), ("mode", mode), ("backend", backend),
-                            ("rational", rational), ("zero", to_mode(0, mode, "zero", rational)),
-                            ("policy", policy)):
-            object.__setattr__(self, name, value)
+        fields: tuple[tuple[str, Any], ...] = (
+            *vals.items(), *derived.items(), ("mode", mode), ("backend", backend), ("rational", rational),
+            ("zero", to_mode(0, mode, "zero", rational)), ("policy", policy))
+        for name, field in fields:
+            object.__setattr__(self, name, field)
 
     def __setattr__(self, name, value):
         raise AttributeError(f"ThickFlow is immutable; make a new one instead of setting {name}")

@@ -236,7 +236,7 @@ class StaticProfile:
         """
         return self._on_piece(bisect_right(self.xs, x), x)
 
-    def points(self, a: Value | None, b: Value) -> list[tuple[Value, Value, Value]]:
+    def points(self, a: Value, b: Value) -> list[tuple[Value, Value, Value]]:
         """The surface on [a, b] as points, the ends included.
 
         Parameters

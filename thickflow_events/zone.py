@@ -142,23 +142,27 @@ class Zone:
         ux = [up.x_of(q, t) for q in uq]
         dx = [down.x_of(q, t) for q in dq]
         gap = up.speed - down.speed                           # closing speed v_u + v
-        # along a downhill break in uphill segment i: the rates ahead are those of segments i..0,
-        # the drops of r those at the uphill breaks i-1..0
-        rate_d = [laws.rolling_rate_on_downhill(m, up.offset(n)) for n in range(nu + 1)]
-        jump_d = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
-        fall_d, drop_d = [rate_d[0]], [zero]
-        for n in range(1, nu + 1):
-            fall_d.append(min(fall_d[-1], rate_d[n]))
-            drop_d.append(drop_d[-1] + min(jump_d[n - 1], zero))
-        # along an uphill break in downhill segment j: the rates of segments j..nd, the drops at j..nd-1
-        rate_u = [laws.rolling_rate_on_uphill(m, down.offset(n)) for n in range(nd + 1)]
-        jump_u = [down.jump(n) for n in range(nd)]
-        fall_u, drop_u = [rate_u[nd]], [zero]
-        for n in range(nd - 1, -1, -1):
-            fall_u.append(min(fall_u[-1], rate_u[n]))
-            drop_u.append(drop_u[-1] + min(jump_u[n], zero))
-        fall_u.reverse()
-        drop_u.reverse()
+        # Each family's table is built only when the other family has breaks to follow through it.
+        if nd:
+            # along a downhill break in uphill segment i: the rates ahead are those of segments
+            # i..0, the drops of r those at the uphill breaks i-1..0
+            rate_d = [laws.rolling_rate_on_downhill(m, up.offset(n)) for n in range(nu + 1)]
+            jump_d = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
+            fall_d, drop_d = [rate_d[0]], [zero]
+            for n in range(1, nu + 1):
+                fall_d.append(min(fall_d[-1], rate_d[n]))
+                drop_d.append(drop_d[-1] + min(jump_d[n - 1], zero))
+        if nu:
+            # along an uphill break in downhill segment j: the rates of segments j..nd, the drops
+            # at j..nd-1
+            rate_u = [laws.rolling_rate_on_uphill(m, down.offset(n)) for n in range(nd + 1)]
+            jump_u = [down.jump(n) for n in range(nd)]
+            fall_u, drop_u = [rate_u[nd]], [zero]
+            for n in range(nd - 1, -1, -1):
+                fall_u.append(min(fall_u[-1], rate_u[n]))
+                drop_u.append(drop_u[-1] + min(jump_u[n], zero))
+            fall_u.reverse()
+            drop_u.reverse()
 
         def leave(x, speed):
             """When a characteristic at x with this speed meets an edge that comes toward it."""
