@@ -183,22 +183,30 @@ FLOAT_LOSES_MASS = tt.Scenario(
     pile=((F(-164, 21), F(12, 5)), (F(-152, 35), F(12, 5)), (0, F(12, 5))), horizon=F(7328, 189), exact=False)
 
 
-#: In floats a detachment lands two ulps from a static break: the upper zone keeps a sliver of
-#: its uphill family from the other side of the split, and its front then meets the same static
-#: break again and again at one instant (the exact run goes on normally).
+#: In floats a detachment lands two ulps from a static break. Its front used to snap onto the
+#: break alone, two ulps above the new tail: it read the bare pile between them as the ground
+#: ahead, and the upper zone's h jumped by 0.5 at its front.
 FLOAT_SLIVER = tt.Scenario(v=1, v_u=1, theta_f=3, inflow=((0, 2), (F(2, 3), 1)),
                            pile=((-2, 0), (F(-4, 3), 1), (0, 3)), horizon=F(14, 3), exact=False)
 
 
-@pytest.mark.xfail(strict=True, raises=tfe.InvariantError,
-                   reason="float mode keeps a sliver of the other side of a detachment at a static break")
 def test_float_detachment_at_a_static_break_leaves_no_sliver():
+    """The float run keeps every invariant and follows the exact one event by event: the same
+    kinds, times and places within rounding, the detachment exactly on the static break."""
     exact = _replace(FLOAT_SLIVER, exact=True).simulation()
     events = exact.run_until(FLOAT_SLIVER.horizon)
+    assert [e.kind for e in events][2] is tfe.EventKind.DETACHMENT and events[2].x == F(-4, 3)
     sim = FLOAT_SLIVER.simulation()
-    for _ in events:
-        sim.step()
+    floats = []
+    for e in events:
+        floats.append(sim.step())
         tt.check_invariants(sim)
+        assert floats[-1].kind is e.kind
+        assert floats[-1].time == pytest.approx(float(e.time), rel=1e-12)
+        assert floats[-1].x == pytest.approx(float(e.x), abs=1e-12)
+    assert floats[2].x == float(F(-4, 3))                  # on the static break, not two ulps off
+    sim.run_until(float(FLOAT_SLIVER.horizon))
+    assert sim.mass() == pytest.approx(float(exact.mass()), rel=1e-12)
 
 
 def test_float_follows_exact_where_a_tail_finds_nothing_rolling_below_it():

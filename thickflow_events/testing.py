@@ -57,6 +57,8 @@ except ImportError as exc:                                   # pragma: no cover 
         "thickflow_events.testing needs Hypothesis: pip install 'thickflow_events[hypothesis]' "
         "(or the 'test' extra)") from exc
 
+from . import engine as _engine  # noqa: F401 - the engine (and numpy) load with the kit, not in
+#                                 a test's first example, whose time Hypothesis's deadline counts
 from . import laws
 from ._hypothesis import _hypothesis_setup_hook
 from .checks import InvariantError, check_invariants

@@ -288,6 +288,11 @@ class Zone:
         x = self.split_at
         if isinstance(x, tuple):            # a crossing of a step of h drops r below 0 at once
             x = x[1]
+        # Float mode: a place within rounding of a static break is put on it before the split, so
+        # that the new tail and the new front stand at one place and neither part keeps a sliver
+        # of the other's side (the front would snap onto the break alone, and read the bare ground
+        # between the two as the ground ahead).
+        x = state.snap(x)
         qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
         upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
         upper_down = self.down.split(qd, t, state.paths.ended_breaks, pol.slack("x", qd))
