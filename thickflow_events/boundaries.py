@@ -218,9 +218,10 @@ class Boundary:
     through (x, h) with that slope. ``version`` invalidates its queued entries; ``path`` collects
     (t, x) vertices when the run keeps its history. ``doubt`` is the rounding of its current
     certificate's time (0 in exact mode): a decay time ``r / rate`` is only as good as r.
+    ``due`` is the time of its queued certificate (None when it has none), which the queue keeps.
     """
 
-    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail", "doubt")
+    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail", "doubt", "due")
 
     #: the kind of path it leaves in ``boundary_paths()``
     path_kind = ""
@@ -239,6 +240,11 @@ class Boundary:
         self.path = [(t0, x0)] if track else None
         self.trail = None
         self.doubt = 0
+        self.due = None
+
+    def dependents(self, state):
+        """The zones whose certificates look no further than this owner's next event: its zone."""
+        return (self.zone,) if self.zone is not None else ()
 
     def x(self, t):
         """Position at time t."""
@@ -1024,13 +1030,20 @@ class ClimbingStep(Boundary):
 class InflowSchedule:
     """The pouring schedule r0(t): it owns the events at its breakpoints (docs/model.md §3.1, §3.3)."""
 
-    __slots__ = ("version", "doubt", "done", "at")
+    __slots__ = ("version", "doubt", "done", "at", "due")
 
     def __init__(self, done):
         self.version = 0
         self.doubt = 0
         self.done = done
         self.at = None                       # the breakpoint of the current certificate
+        self.due = None                      # the time of its queued certificate (the queue keeps it)
+
+    def dependents(self, state):
+        """The zones whose certificates look no further than this owner's next event: the zone at
+        the wall, into which its breakpoints emit."""
+        z = state.wall_zone
+        return (z,) if z is not None else ()
 
     def where(self, t):
         """The place of the schedule's events: the wall, x = 0 (in the number type of t)."""

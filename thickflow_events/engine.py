@@ -661,9 +661,10 @@ class Simulation:
 
         Notes
         -----
-        Runtime complexity: O(log n) for the queue plus O(n_u n_d) for the detachment certificate
-        of the zone concerned (n_u, n_d its breaks in flight of each family); O(1) on the fast path
-        of the paper's configuration.
+        Runtime complexity: O(log n) for the queue plus, for the detachment certificate of the
+        zone concerned (n_u, n_d its breaks in flight of each family), O((n_u + n_d) log(n_u + n_d))
+        for the bounds and O(n_u + n_d) for each break whose r could reach 0 before the zone's next
+        edge event (O(n_u n_d) at worst); O(1) on the fast path of the paper's configuration.
 
         Examples
         --------
@@ -710,7 +711,7 @@ class Simulation:
                 fired = owner.fire(state, kind, t)
                 for gone in fired.gone:
                     queue.invalidate(gone)
-                self._reschedule(o for o in fired.touched if o not in fired.gone)
+                self._reschedule(fired.touched, fired.gone, owner)
             except UnsupportedRegimeError as exc:
                 raise exc.at(t, owner.where(t)) from None
             if fired.kind is None:
@@ -726,10 +727,22 @@ class Simulation:
                 self._check()
             return event
 
-    def _reschedule(self, owners) -> None:
-        """Recompute the certificate of each owner (once each, in order) and queue it."""
+    def _reschedule(self, owners, gone=(), fired=None) -> None:
+        """Recompute the certificate of each owner (once each, in order) and queue it.
+
+        A zone's interior certificate looks no further than its watchers' next events (its edges,
+        the inflow schedule above it: ``Zone.horizon``). So whenever one of them is re-certified,
+        or has just fired (``fired``), the zones that depend on it are re-certified too, after it.
+        Nothing in ``gone`` is scheduled.
+        """
         queue, state, t, pol = self._queue, self._state, self.time, self.policy
-        for owner in dict.fromkeys(owners):
+        todo = dict.fromkeys(o for o in owners if o not in gone)
+        later: dict[Any, None] = {}
+        for owner in (*todo, fired) if fired is not None else todo:
+            for z in owner.dependents(state):
+                if z not in gone:
+                    later[z] = None
+        for owner in [o for o in todo if o not in later] + list(later):
             queue.invalidate(owner)
             cert = owner.certificate(state, t)
             if cert is not None:

@@ -22,11 +22,14 @@ __all__ = ["EventQueue"]
 class EventQueue:
     """Priority queue of ``(time, rank, seq, kind, owner, version)`` entries.
 
+    Each owner holds at most one live entry; the queue keeps its time in ``owner.due`` (None when
+    it has none: never scheduled, invalidated, or popped).
+
     >>> class Owner: version = 0
     >>> q, o = EventQueue(), Owner()
     >>> _ = q.push(2, 1, "b", o); _ = q.push(1, 5, "a", o)
-    >>> q.pop()[3]
-    'a'
+    >>> q.pop()[3], o.due
+    ('a', None)
     >>> o.version += 1          # the owner changed: its remaining entry is stale
     >>> q.pop() is None
     True
@@ -50,11 +53,13 @@ class EventQueue:
         """
         entry = (time, rank, next(self._seq), kind, owner, owner.version)
         heappush(self._heap, entry)
+        owner.due = time
         return entry
 
     def invalidate(self, owner) -> None:
-        """Bump ``owner``'s version: all its scheduled entries become stale."""
+        """Bump ``owner``'s version: all its scheduled entries become stale (``owner.due`` None)."""
         owner.version += 1
+        owner.due = None
         self._stale += 1
         if self._stale > 16 and 2 * self._stale > len(self._heap):
             self._compact()
@@ -82,6 +87,7 @@ class EventQueue:
         e = self.peek()
         if e is not None:
             heappop(self._heap)
+            e[4].due = None
         return e
 
     def pop_by_rank(self, window, limit=None):
@@ -112,6 +118,7 @@ class EventQueue:
             others.append(e)
         for e in others:
             heappush(heap, e)
+        best[4].due = None
         return best
 
     def live(self):

@@ -34,13 +34,14 @@ class Zone:
     ``split_at`` is the place of the detachment its certificate found, if any.
     """
 
-    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt")
+    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt", "due")
 
     def __init__(self, up, down, lower, upper):
         self.up, self.down = up, down
         self.version = 0
         self.split_at = None
         self.doubt = 0
+        self.due = None
         self.lower = self.upper = None
         self.set_lower(lower)
         self.set_upper(upper)
@@ -93,6 +94,29 @@ class Zone:
 
     # --- the interior certificate --------------------------------------------------------------
 
+    def dependents(self, state):
+        """No other owner's certificate depends on the zone's next event."""
+        return ()
+
+    def watchers(self, state):
+        """The owners whose events change the zone's families or the motion of its edges: its two
+        edges, and the inflow schedule when its upper edge is the wall. Every other event leaves
+        the zone as it is, so its interior certificate need look no further than their next one
+        (the loop re-certifies the zone whenever one of them is re-certified or fires)."""
+        if state.is_wall(self.upper):
+            return (self.lower, self.upper, state.schedule)
+        return (self.lower, self.upper)
+
+    def horizon(self, state):
+        """The earliest queued event of the zone's watchers (None when none has one): no
+        detachment after it needs finding now."""
+        out = None
+        for w in self.watchers(state):
+            due = w.due
+            if due is not None and (out is None or due < out):
+                out = due
+        return out
+
     def certificate(self, state, t):
         """``(time, kind)`` of the zone's next interior event (freezing or detachment), or None."""
         lo, hi = self.lower, self.upper
@@ -105,7 +129,10 @@ class Zone:
             x_lo, x_hi = self.interval(t)
             best = (t + (x_hi - x_lo) / (lo.speed - hi.speed), EventKind.ZONE_FROZEN)
         if self.up.breaks or self.down.breaks:
-            found = self._first_zero(state, t)
+            limit = self.horizon(state)
+            if best is not None and (limit is None or best[0] < limit):
+                limit = best[0]
+            found = self._first_zero(state, t, limit)
             if found is not None and (best is None or found[0] < best[0]):
                 best = (found[0], EventKind.DETACHMENT)
                 self.split_at, self.doubt = found[1], found[2]
@@ -114,8 +141,9 @@ class Zone:
             best = steady
         return best
 
-    def _first_zero(self, state, t):
-        """The first time r reaches 0 at a break inside the zone, following every crossing exactly.
+    def _first_zero(self, state, t, limit=None):
+        """The first time r reaches 0 at a break inside the zone, following every crossing exactly;
+        a zero after ``limit`` (when given) is not looked for, and None is returned for it.
 
         Between crossings r at a break changes linearly: at a downhill break at
         ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (docs/model.md §2).
@@ -190,7 +218,8 @@ class Zone:
         candidates.sort(key=lambda c: c[0])
         best = None
         for low, order, end, (fam, q, r, magnitude, n0) in candidates:
-            if best is not None and low > best[0]:
+            bound = best[0] if best is not None else limit
+            if bound is not None and low > bound:
                 break
             if fam is down:
                 pieces = ((rate_d[n], t + (dx[order] - ux[n - 1]) / gap if n > 0 else None,
@@ -199,7 +228,7 @@ class Zone:
                 x = ux[order - nd]
                 pieces = ((rate_u[n], t + (dx[n] - x) / gap if n < nd else None,
                            jump_u[n] if n < nd else None) for n in range(n0, nd + 1))
-            found = self._zero_along(pol, t, r, pieces, end, best and best[0], magnitude)
+            found = self._zero_along(pol, t, r, pieces, end, bound, magnitude)
             if found is not None and (best is None or found[0] < best[0]
                                       or (found[0] == best[0] and order < best[1])):
                 best = (found[0], order, q, fam, found[1], found[2])
