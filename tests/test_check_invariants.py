@@ -170,8 +170,21 @@ def test_zones_ordered():
     for fam, src in ((twin.up, z.up), (twin.down, z.down)):
         fam.segments.extend(src.segments)
         fam.breaks.extend(src.breaks)
+    twin.looked_to = twin.horizon(sim.state)              # certified as far as its edges' next events
     err = fires(sim, "zones")
     assert "overlaps" in err.detail
+
+
+def test_zones_certified_to_their_watchers_next_event():
+    """A zone whose certificate looked no further than an edge's event that has since moved later:
+    a detachment between the two would be missed."""
+    sim = tfe.Simulation(PAPER, r0=1, fast=False)
+    sim.run_events(3)
+    z = sim.state.zones[0]
+    assert z.looked_to == z.horizon(sim.state) is not None
+    z.looked_to = z.looked_to - 1
+    err = fires(sim, "zones")
+    assert "re-certified" in err.detail and err.x == z.lower.x(sim.time)
 
 
 def test_characteristics_consistent_along_each_family():

@@ -14,7 +14,8 @@ They are those of docs/model.md §5 and the engine's own bookkeeping. Each has a
   can be decided);
 - ``"slopes"``: no slope of h above theta_max (theta_f by default; the slopes in between are
   metastable, docs/model.md §3.7);
-- ``"zones"``: zones ordered, not inverted, inside the domain [far boundary, 0];
+- ``"zones"``: zones ordered, not inverted, inside the domain [far boundary, 0]; each zone's
+  certificate computed up to the next event of its watchers as they stand now (``Zone.horizon``);
 - ``"characteristics"``: in each family, segments and breaks in step and ordered, every break
   inside its zone, each segment's offset that of its slope, the family moving at its law's speed,
   and the uphill invariant continuous across its breaks (but for the steps a closed wall or the
@@ -170,6 +171,10 @@ def check_invariants(sim: Simulation) -> None:
             _fail("zones", f"zone {i} [{x_lo}, {x_hi}] overlaps the zone below, which ends at {prev_hi}", t, x_lo)
         if far is not None and x_lo < far.at - tol("x", far.at):
             _fail("zones", f"zone {i} [{x_lo}, {x_hi}] reaches beyond the far boundary at {far.at}", t, x_lo)
+        if z.looked_to != z.horizon(state):
+            _fail("zones", f"zone {i}'s certificate looked for a detachment up to {z.looked_to}, but the next "
+                           f"event of its edges (or of the inflow at the wall) is at {z.horizon(state)}: the "
+                           f"zone was not re-certified when they were", t, x_lo)
         prev_hi = x_hi
         for fam, of_offset, speed in ((z.up, laws.slope_from_deficit, laws.uphill_speed(m)),
                                       (z.down, laws.slope_from_excess, laws.downhill_speed(m))):

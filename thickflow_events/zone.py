@@ -34,7 +34,7 @@ class Zone:
     ``split_at`` is the place of the detachment its certificate found, if any.
     """
 
-    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt", "due")
+    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt", "due", "looked_to")
 
     def __init__(self, up, down, lower, upper):
         self.up, self.down = up, down
@@ -42,6 +42,7 @@ class Zone:
         self.split_at = None
         self.doubt = 0
         self.due = None
+        self.looked_to = None              # the horizon its last certificate was computed to
         self.lower = self.upper = None
         self.set_lower(lower)
         self.set_upper(upper)
@@ -123,13 +124,13 @@ class Zone:
         best = None
         self.split_at = None
         self.doubt = 0
+        self.looked_to = limit = self.horizon(state)
         if self.is_spent(state, t):
             return (t, EventKind.ZONE_FROZEN)           # its edges stand together: nothing rolls
         if lo.speed > hi.speed:
             x_lo, x_hi = self.interval(t)
             best = (t + (x_hi - x_lo) / (lo.speed - hi.speed), EventKind.ZONE_FROZEN)
         if self.up.breaks or self.down.breaks:
-            limit = self.horizon(state)
             if best is not None and (limit is None or best[0] < limit):
                 limit = best[0]
             found = self._first_zero(state, t, limit)
@@ -202,19 +203,24 @@ class Zone:
                 out = when if out is None or when < out else out
             return out
 
+        # r at each break now: h from the uphill segment there, R = r + k h from the downhill one
+        # (the lower of the two sides at a downhill break); the size of r's terms only in float mode
+        exact = pol.exact
         candidates = []                                       # (bound, order, ...) of each break
         for j, x in enumerate(dx):
-            i = up.index_left(up.q_of(x, t))
-            h = self.h_at(m, x, t, i)
-            r = laws.rolling_thickness(m, min(self.R_at(m, x, t, j), self.R_at(m, x, t, j + 1)), h)
-            self._candidate(candidates, pol, t, r + drop_d[i], fall_d[i], leave(x, down.speed), j,
-                            (down, dq[j], r, laws.rolling_magnitude(m, h, t), i))
+            q, qu = dq[j], up.q_of(x, t)
+            i = up.index_left(qu)
+            h = laws.height_from_invariant(m, up.value(i, qu), t)
+            r = laws.rolling_thickness(m, laws.downhill_value(m, min(down.value(j, q), down.value(j + 1, q)), t), h)
+            self._candidate(candidates, pol, t, limit, r + drop_d[i], fall_d[i], leave(x, down.speed), j,
+                            (down, q, r, 0 if exact else laws.rolling_magnitude(m, h, t), i))
         for i, x in enumerate(ux):
-            j = down.index_right(down.q_of(x, t))
-            h = self.h_at(m, x, t, i)
-            r = laws.rolling_thickness(m, self.R_at(m, x, t, j), h)
-            self._candidate(candidates, pol, t, r + drop_u[j], fall_u[j], leave(x, up.speed), nd + i,
-                            (up, uq[i], r, laws.rolling_magnitude(m, h, t), j))
+            q, qd = uq[i], down.q_of(x, t)
+            j = down.index_right(qd)
+            h = laws.height_from_invariant(m, up.value(i, q), t)
+            r = laws.rolling_thickness(m, laws.downhill_value(m, down.value(j, qd), t), h)
+            self._candidate(candidates, pol, t, limit, r + drop_u[j], fall_u[j], leave(x, up.speed), nd + i,
+                            (up, q, r, 0 if exact else laws.rolling_magnitude(m, h, t), j))
         candidates.sort(key=lambda c: c[0])
         best = None
         for low, order, end, (fam, q, r, magnitude, n0) in candidates:
@@ -239,8 +245,9 @@ class Zone:
         return hit, (x if how is None else ("step", x)), doubt
 
     @staticmethod
-    def _candidate(candidates, pol, t, floor, fall, end, order, follow) -> None:
-        """Add a break to follow, with the earliest time its r could reach 0, unless it cannot.
+    def _candidate(candidates, pol, t, limit, floor, fall, end, order, follow) -> None:
+        """Add a break to follow, with the earliest time its r could reach 0, unless it cannot
+        (or not by ``limit``, when given).
 
         ``floor`` is r now less every drop ahead, ``fall`` the lowest rate of r ahead, ``end`` when
         the break leaves the zone (None: never). In float mode the bound is lowered by the
@@ -255,6 +262,8 @@ class Zone:
             low -= pol.slack("t", low) + pol.doubt(follow[3], fall, low)
             if end is not None and low >= end:
                 return                                        # it leaves the zone first
+            if limit is not None and low > limit:
+                return                                        # not before the zone's horizon
         else:
             low = t
         candidates.append((low, order, end, follow))
