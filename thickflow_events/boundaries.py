@@ -243,8 +243,10 @@ class Boundary:
         self.due = None
 
     def dependents(self, state):
-        """The zones whose certificates look no further than this owner's next event: its zone."""
-        return (self.zone,) if self.zone is not None else ()
+        """The zones whose certificates look no further than this owner's next event: the zone it
+        is an edge of (none once it has been replaced as one)."""
+        z = self.zone
+        return (z,) if z is not None and (z.lower is self or z.upper is self) else ()
 
     def x(self, t):
         """Position at time t."""
