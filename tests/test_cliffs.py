@@ -318,3 +318,21 @@ def test_a_front_that_reaches_a_cliff_as_another_event_fires_still_stops_there(k
     assert sim.mass() == sim.initial_mass + sim.inflow_mass()
     r, h = sim.profiles()
     assert (h - sim.initial_pile).min() >= 0
+
+
+def test_a_cliff_foot_fills_to_its_top_and_no_further():
+    """Fuzz seed 900006736 (a cliff of height 14/5 at x = -6/5, v = v_u = 3/2, theta_f = 2, a
+    schedule of 27 pieces). The deposit at the foot reaches the top at t = 8/5, the instant an
+    uphill break reaches the wall; that event re-certified the foot, which read it as full and
+    dropped its ``cliff_filled``. The deposit then rose past the top, and the mass balance broke
+    at event 32. Now the foot fills at that instant, and every invariant holds, exactly."""
+    import fuzzgen
+    scen = fuzzgen.scenario(900006736, tfe)
+    sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
+    kinds = []
+    for _ in range(60):
+        ev = sim.step()
+        kinds.append((ev.kind, ev.time))
+        tfe.check_invariants(sim)
+    assert (tfe.EventKind.CLIFF_FILLED, F(8, 5)) in kinds
+    assert sim.mass() + sim.outflow() == sim.initial_mass + sim.inflow_mass()

@@ -910,8 +910,12 @@ class CliffFoot(ClosedWallBoundary):
             return None
         m = state.model
         best = super().certificate(state, t)
+        if _overtops(state, z, self.at, t, self.height):
+            # full now: re-certified at the instant it filled (by another event of that instant),
+            # it fills now; settling lets a front go on over the top
+            return (t, K.CLIFF_FILLED)
         gap = self.height - laws.closed_wall_height(m, z.R_at(m, self.at, t, 0))
-        if gap > 0:                  # else it is already full: settle has let a front go on
+        if gap > 0:
             when = decay_time(t, gap, -laws.height_rate(m, z.up.offset(0)))
             if when is not None:
                 best = _earlier(best, (when, K.CLIFF_FILLED), state.policy)
