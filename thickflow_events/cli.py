@@ -29,6 +29,7 @@ checkpoint (with ``--checkpoint``) and exits with code 130.
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import math
 import os
@@ -49,11 +50,16 @@ if TYPE_CHECKING:                      # the engine imports numpy: loaded only w
     from .engine import Simulation
     from .model import ThickFlow
 
-_orjson: Any
-try:                                   # the extra 'fast': exports written about twice as fast
-    import orjson as _orjson
-except ImportError:                    # pragma: no cover - the exports fall back to repr
-    _orjson = None
+def _optional_orjson() -> Any:
+    """orjson (the extra 'fast', with which the float exports are written about twice as fast),
+    or None when it is not installed (the exports then fall back to repr)."""
+    try:
+        return importlib.import_module("orjson")
+    except ImportError:                # pragma: no cover - depends on the install
+        return None
+
+
+_orjson: Any = _optional_orjson()
 
 __all__ = ["main"]
 
