@@ -42,23 +42,14 @@ import sys
 repo, case, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 sys.path.insert(0, repo)
 sys.path.insert(0, sys.argv[4])
-from fractions import Fraction as F
 import thickflow_events as tfe
 import workloads
 assert tfe.__file__.startswith(repo), tfe.__file__
-exact = case.endswith("exact")
-m = tfe.ThickFlow(F(3, 10), 1, F(1, 2)) if exact else tfe.ThickFlow(0.3, 1.0, 0.5)
-r0 = 1 if exact else 1.0
-kind = case.rsplit("-", 1)[0]
-if kind == "fast":
-    sim = tfe.Simulation(m, r0=r0)
-elif kind == "general":
-    sim = tfe.Simulation(m, r0=r0, fast=False)
-elif kind == "cell":
-    sim = tfe.Simulation(m, r0=r0, far=tfe.ClosedWall(at=-2 if exact else -2.0))
-else:
-    pile = workloads.as_model_numbers(workloads.terraces(100), "exact" if exact else "float")
-    sim = tfe.Simulation(m, r0=r0, pile=pile)
+kind, mode = case.rsplit("-", 1)
+options = {"fast": False} if kind == "general" else workloads.cell_options() if kind == "cell" else {}
+if kind == "terraces":
+    options = {"pile": workloads.as_model_numbers(workloads.terraces(100), mode)}
+sim, _ = workloads.paper_problem(mode, options)
 for _ in range(n):
     sim.step()
 """

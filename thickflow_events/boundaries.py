@@ -908,12 +908,12 @@ class CliffFoot(ClosedWallBoundary):
         z = self.zone
         if z is None:
             return None
-        m = state.model
-        best = super().certificate(state, t)
         if _overtops(state, z, self.at, t, self.height):
             # full now: re-certified at the instant it filled (by another event of that instant),
             # it fills now; settling lets a front go on over the top
             return (t, K.CLIFF_FILLED)
+        m = state.model
+        best = super().certificate(state, t)
         gap = self.height - laws.closed_wall_height(m, z.R_at(m, self.at, t, 0))
         if gap > 0:
             when = decay_time(t, gap, -laws.height_rate(m, z.up.offset(0)))

@@ -61,13 +61,19 @@ class Zone:
 
     def h_at(self, model, x, t, index):
         """h at x from the uphill segment ``index``."""
-        up = self.up
-        return laws.height_from_invariant(model, up.value(index, up.q_of(x, t)), t)
+        return self.h_on(model, self.up.q_of(x, t), t, index)
 
     def R_at(self, model, x, t, index):
         """R = r + k h at x from the downhill segment ``index``."""
-        down = self.down
-        return laws.downhill_value(model, down.value(index, down.q_of(x, t)), t)
+        return self.R_on(model, self.down.q_of(x, t), t, index)
+
+    def h_on(self, model, q, t, index):
+        """h on the uphill characteristic of coordinate q, from the uphill segment ``index``."""
+        return laws.height_from_invariant(model, self.up.value(index, q), t)
+
+    def R_on(self, model, q, t, index):
+        """R = r + k h on the downhill characteristic of coordinate q, from the downhill segment ``index``."""
+        return laws.downhill_value(model, self.down.value(index, q), t)
 
     def edge_state(self, model, end, t):
         """``(x, h, D, E, r)`` on the zone's side of its lower (end=0) or upper (end=-1) edge.
@@ -210,15 +216,15 @@ class Zone:
         for j, x in enumerate(dx):
             q, qu = dq[j], up.q_of(x, t)
             i = up.index_left(qu)
-            h = laws.height_from_invariant(m, up.value(i, qu), t)
-            r = laws.rolling_thickness(m, laws.downhill_value(m, min(down.value(j, q), down.value(j + 1, q)), t), h)
+            h = self.h_on(m, qu, t, i)
+            r = laws.rolling_thickness(m, min(self.R_on(m, q, t, j), self.R_on(m, q, t, j + 1)), h)
             self._candidate(candidates, pol, t, limit, r + drop_d[i], fall_d[i], leave(x, down.speed), j,
                             (down, q, r, 0 if exact else laws.rolling_magnitude(m, h, t), i))
         for i, x in enumerate(ux):
             q, qd = uq[i], down.q_of(x, t)
             j = down.index_right(qd)
-            h = laws.height_from_invariant(m, up.value(i, q), t)
-            r = laws.rolling_thickness(m, laws.downhill_value(m, down.value(j, qd), t), h)
+            h = self.h_on(m, q, t, i)
+            r = laws.rolling_thickness(m, self.R_on(m, qd, t, j), h)
             self._candidate(candidates, pol, t, limit, r + drop_u[j], fall_u[j], leave(x, up.speed), nd + i,
                             (up, q, r, 0 if exact else laws.rolling_magnitude(m, h, t), j))
         candidates.sort(key=lambda c: c[0])
