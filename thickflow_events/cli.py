@@ -699,7 +699,7 @@ class _CsvOut:
             return
         # No cell needs quoting: kinds are identifiers and numbers print as 13/5 or 2.6 (format()
         # of a Fraction is its p/q, of a float its repr).
-        self.write("".join([f"{e.index},{e.kind._value_},{e.time},{e.x},"
+        self.write("".join([f"{e.index},{e.kind.value},{e.time},{e.x},"
                             f"{'' if e.emitted is None else e.emitted},"
                             f"{'' if e.front_speed is None else e.front_speed}\n" for e in batch]))
 
@@ -721,7 +721,7 @@ def _fast_json(batch: list[Event]) -> bytes | None:
     if _orjson is None or not batch or isinstance(batch[0].time, Fraction):
         return None
     try:
-        data: bytes = _orjson.dumps([(e.index, e.kind._value_, e.time, e.x, e.emitted, e.front_speed) for e in batch])
+        data: bytes = _orjson.dumps([(e.index, e.kind, e.time, e.x, e.emitted, e.front_speed) for e in batch])
     except TypeError:                   # a value orjson cannot write: the exact path writes it
         return None
     return data
