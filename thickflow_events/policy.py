@@ -53,8 +53,10 @@ OFFSET_RELATIVE = 1e-12
 #: accumulates over a run.
 CHECK_ALLOWANCE = 100
 
-#: The relative rounding of r = u - c t - k h against the size of its terms: a few hundred ulps.
-R_ROUNDING = 1e-13
+#: The relative rounding of r = u - c t - k h against the size of its terms: a few thousand ulps,
+#: as the terms carry the rounding of every event that moved the breaks since (10^4 time units and
+#: a few hundred events leave it near 500 ulps).
+R_ROUNDING = 1e-12
 
 #: The largest rounding of a decay time (r / rate), relative to the time: beyond it two events are
 #: distinct whatever the rounding of r.
@@ -191,7 +193,7 @@ class FloatPolicy:
 
     def cancelled(self, value, size) -> bool:
         """True when ``value``, a difference of terms of this ``size``, is 0 but for their rounding
-        (``R_ROUNDING`` of them: a few hundred ulps)."""
+        (``R_ROUNDING`` of them: a few thousand ulps)."""
         return abs(value) <= R_ROUNDING * size
 
     def negative(self, value, what: str, scale=0.0) -> bool:

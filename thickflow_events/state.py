@@ -177,7 +177,7 @@ class RunState:
                 top = above.lower.x(t)
                 if top < tx:
                     tx, th = top, b.trail_height(top)
-            if x < tx:
+            if x < tx and not self.policy.same(x, tx, "x"):
                 self.ground.assign(x, tx, h, th)
         elif x > tx:
             self.ground.assign(tx, x, th, h)

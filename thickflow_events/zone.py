@@ -284,10 +284,17 @@ class Zone:
         already found elsewhere (a zero after it does not count). ``how`` is None, or "step" when a
         crossing drops r below 0 at once.
         In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
-        size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment.
+        size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment;
+        and r that falls to within that rounding of 0 at a crossing, and does not rise after it,
+        reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or falls).
         """
         tc = t
+        grazed = None                 # float: the doubt of a zero r fell to within rounding at tc
         for rate, nxt, jump in pieces:
+            if grazed is not None:
+                if not rate > 0 and (end is None or tc < end - pol.slack("t", end) - grazed):
+                    return None if bound is not None and tc > bound else (tc, None, grazed)
+                grazed = None
             crossing = nxt is not None and (end is None or nxt < end)
             stop = nxt if crossing else end
             hit = decay_time(tc, r, rate)
@@ -305,6 +312,8 @@ class Zone:
             tc = stop
             if pol.negative(r, "r", r):
                 return None if bound is not None and tc > bound else (tc, "step", 0)
+            if rate < 0 and not pol.exact and pol.cancelled(r, magnitude):
+                grazed = pol.doubt(magnitude, rate, tc)   # r fell to within its rounding of 0
         return None
 
     def can_fire(self, state, kind) -> bool:

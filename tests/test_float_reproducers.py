@@ -1,0 +1,82 @@
+"""Float runs that once parted from the exact run, each replayed whole (``tests/fuzzgen.py``).
+
+Each seed is a scenario the differential fuzz found (``python benchmarks/fuzz.py --seeds N``
+replays it): the exact run reaches its horizon or event cap, and the float run used to refuse or
+stall. Each must now complete, with profiles within 1e-9 relative L1 of the exact ones.
+A unit test beside each one pins the rule that fixed it, with a control that the rule is not
+applied where it does not hold.
+"""
+
+from fractions import Fraction as F
+
+import pytest
+
+import thickflow_events as tfe
+from thickflow_events.policy import FloatPolicy
+from thickflow_events.zone import Zone
+
+import fuzzgen
+
+REPRODUCERS = {
+    # r on a downhill break falls to 0 exactly at its crossing of an uphill break, and stays
+    # there (a closed cell draining at its foot); in floats the zero came one rounding past the
+    # crossing and was lost, and the float run later detached at another place
+    900000307: "r falls to 0 at a crossing",
+    # a downhill break reaches a regime-B front as its r reaches 0 (the front's own zero); after
+    # 10^4 time units r's rounding had grown past 450 ulps of its terms, and the float run
+    # detached 1e-8 ahead of the front
+    900000489: "the front's own zero, late in a run",
+    # a tail's trail was written up to the front of the zone above, 1 ulp above it: a sliver of
+    # ground the front then met again and again at one instant
+    900006535: "a trail sliver of one ulp",
+    # the same, 1.6e-11 wide: the front read the sliver's slope, rounded above theta_f
+    900006932: "a trail sliver within rounding",
+}
+
+
+@pytest.mark.parametrize("seed", sorted(REPRODUCERS))
+def test_float_run_completes_and_matches_exact(seed):
+    res = fuzzgen.run_pair(tfe, seed, budget=120.0)
+    assert res["exact"]["status"] == "ok", res["exact"]["message"]
+    assert res["float"]["status"] == "ok", (REPRODUCERS[seed], res["float"]["message"])
+    assert not res["failures"], (REPRODUCERS[seed], res["failures"])
+    assert res["rel_r"] <= 1e-9 and res["rel_h"] <= 1e-9
+
+
+def _policy():
+    return FloatPolicy(slope=1e-3, speed=1.65).for_run(length=55.0, time=1.0, height=11.0)
+
+
+def test_a_zero_within_rounding_past_a_crossing_is_at_the_crossing():
+    """Seed 900000307's break: r = 9.675e-7 falls at -1.3636e-6 to a crossing 0.7095 later, where
+    it reaches 0 in exact arithmetic. In floats its zero lands a rounding after the crossing; it is
+    the crossing's. A zero a physical distance past the crossing is not (control)."""
+    t, cross = 7750.569749999019, 7751.279249999108
+    pieces = [(-1.3636363636362488e-06, cross, -3.2297397080004557e-15), (-0.0, None, None)]
+    found = Zone._zero_along(_policy(), t, 9.67500001891608e-07, pieces, 7758.374250000001, None, 11.0)
+    assert found is not None and found[0] == cross and found[1] is None
+    # control: r larger by 1e-9 (far above the rounding of its terms, 1e-11) stays above 0 past
+    # the crossing, and never falls again
+    assert Zone._zero_along(_policy(), t, 9.675e-07 + 1e-9, pieces, 7758.374250000001, None, 11.0) is None
+
+
+def test_in_exact_arithmetic_a_zero_at_a_crossing_is_found_and_one_past_it_is_not():
+    """The exact rule the float one follows: r reaching 0 at the crossing is a zero there."""
+    pol = tfe.ThickFlow(F(3, 20), F(3, 2), F(1, 1000)).policy
+    t, cross = F(0), F(7095, 10000)
+    pieces = [(F(-13636, 10**10), cross, F(0)), (F(0), None, None)]
+    r = F(13636, 10**10) * cross
+    assert Zone._zero_along(pol, t, r, pieces, F(8), None, 0)[0] == cross
+    assert Zone._zero_along(pol, t, r + F(1, 10**20), pieces, F(8), None, 0) is None
+
+
+def test_a_zero_within_the_grown_rounding_of_r_before_the_front_is_the_fronts():
+    """Seed 900000489's break: its r = 4.47e-9 of terms of size 15 falls at -9.49e-10 and reaches
+    0 1.8e-3 before it meets the front, that is 1.7e-12 of r early: the rounding of r, not a
+    detachment. A zero a physical time before the front is one (control)."""
+    pol = _policy()
+    t, end = 10853.427706442815, 10858.135519008521
+    pieces = [(-9.49048049866523e-10, None, None)]
+    assert Zone._zero_along(pol, t, 4.466249592383065e-09, pieces, end, None, 14.994036448178129) is None
+    found = Zone._zero_along(pol, t, 4.466249592383065e-09 * 0.99, pieces, end, None, 14.994036448178129)
+    assert found is not None and found[0] < end - 0.04
