@@ -7,8 +7,9 @@ to 1e3, theta_f from 1e-3 to 100), played through the public API only: exact up 
 
   ok           the run reached its horizon or the event cap
   unsupported  UnsupportedRegimeError
-  hang         no progress: more than 200 events at one time, or the wall-clock budget per run
-               (``--budget``, SIGALRM) ran out
+  hang         no progress: more than 200 events at one time
+  slow         the wall-clock budget per run (``--budget``, SIGALRM) ran out while the run was
+               still making progress (events at distinct times)
   internal     any other exception (its type, place and message are kept)
 
 and for the pair
@@ -44,8 +45,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 MODES = ("exact", "float")
-STATUSES = ("ok", "unsupported", "hang", "internal")
-FAILING = ("hang", "internal")
+STATUSES = ("ok", "unsupported", "hang", "slow", "internal")
+FAILING = ("hang", "slow", "internal")
 SHOWN = 5
 
 
@@ -60,7 +61,7 @@ def parse(argv):
     ap.add_argument("--json", default=None, help="also write every result and the counts here")
     ap.add_argument("--events", type=int, default=None, help="event cap per exact run (default 400)")
     ap.add_argument("--budget", type=float, default=20.0,
-                    help="wall-clock seconds per run before it counts as a hang (default 20)")
+                    help="wall-clock seconds per run before it counts as slow (default 20)")
     ap.add_argument("--max-seconds", type=float, default=None,
                     help="stop starting new seeds after this many seconds, and report what ran")
     return ap.parse_args(argv)
@@ -126,7 +127,7 @@ def report(results, counts, fuzzgen, header, out=sys.stdout):
 
     p("")
     p("breakdown (exact mode; first words of the message)")
-    for st in ("internal", "unsupported", "hang"):
+    for st in ("internal", "unsupported", "hang", "slow"):
         c = Counter(_gist(r["exact"]["message"]) for r in results if r["exact"]["status"] == st)
         for gist, n in c.most_common(6):
             p(f"  {st:<12}{n:>6}  {gist}")

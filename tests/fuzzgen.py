@@ -38,7 +38,7 @@ Runner
 (``ThickFlow``, ``Simulation``, ``step``, ``next_event_time``, ``run_until``, ``time``,
 ``profiles``, ``mass``, ``inflow_mass``, ``outflow``, ``UnsupportedRegimeError``): exact up to the
 horizon or the event cap, then as floats up to the time the exact run reached, and returns a dict
-with each mode's outcome (``ok``, ``unsupported``, ``hang``, ``internal``), the exact mass
+with each mode's outcome (``ok``, ``unsupported``, ``hang``, ``slow``, ``internal``), the exact mass
 balance, and the relative L1 distances of the float profiles from the exact ones. ``tally``
 counts a list of such dicts. The module passed in decides which checkout is measured; this file
 imports ``thickflow_events`` only when ``scenario`` is called without one.
@@ -564,7 +564,8 @@ def run_mode(tfe, scen, *, until=None, event_cap=EVENT_CAP, same_time_cap=SAME_T
     """Run one scenario (exact or floated) and return its outcome as a dict.
 
     The run goes to ``until`` (default: the scenario's horizon) or stops after ``event_cap``
-    events, whichever comes first. Keys: ``status`` ('ok', 'unsupported', 'hang', 'internal'),
+    events, whichever comes first. Keys: ``status`` ('ok', 'unsupported', 'hang': no progress at
+    one time, 'slow': the wall-clock budget ran out while the run still made progress, 'internal'),
     ``message``, ``time`` (reached), ``events``, ``capped`` (the cap stopped it), ``profiles``
     (``(r, h)`` at the end when ok), and for exact runs ``mass_error`` (the first failure of
     ``mass() + outflow() - mass(t=0) == inflow_mass()`` as a message, None when it holds; it is
@@ -632,7 +633,7 @@ def run_mode(tfe, scen, *, until=None, event_cap=EVENT_CAP, same_time_cap=SAME_T
                     balance("at the end")
             out["seconds"] = _time.perf_counter() - started
     except _OutOfTime:
-        out.update(status="hang", message=(
+        out.update(status="slow", message=(
             f"wall-clock budget of {budget:g} s ran out during {phase} after {out['events']} "
             f"events, at t = {_brief(getattr(sim, 'time', None))}"))
     except tfe.UnsupportedRegimeError as exc:

@@ -12,6 +12,7 @@ guard against a run that never returns; every assertion is on outcomes, not on t
 import math
 import os
 import random
+import time
 import types
 from fractions import Fraction
 
@@ -126,7 +127,7 @@ def test_l1_distance_is_exact():
     assert fuzzgen.l1_distance(shifted, jump, -3) == Fraction(1, 2 ** 20)
 
 
-def _fake_engine(*, stall=False, leak=False, crash=False):
+def _fake_engine(*, stall=False, leak=False, crash=False, slow=False):
     """A stand-in module with the public names, misbehaving in one chosen way."""
     class Unsupported(Exception):
         pass
@@ -144,6 +145,8 @@ def _fake_engine(*, stall=False, leak=False, crash=False):
 
         def step(self):
             self.n += 1
+            if slow:
+                time.sleep(0.05)
             if crash and self.n == 3:
                 raise KeyError("lost break")
             if not stall:
@@ -175,11 +178,14 @@ def _fake_engine(*, stall=False, leak=False, crash=False):
 
 
 def test_runner_reports_what_a_wrong_engine_does():
-    """The runner calls a stall a hang, a stray exception internal, and a mass leak a broken balance."""
+    """The runner calls a stall a hang, a run that outlasts its budget while it still progresses
+    slow, a stray exception internal, and a mass leak a broken balance."""
     s = {"model": (Fraction(1), Fraction(1), Fraction(1)), "kwargs": {"r0": Fraction(1)},
          "horizon": Fraction(50), "label": "fake"}
     assert fuzzgen.run_mode(_fake_engine(), s)["status"] == "ok"
     assert fuzzgen.run_mode(_fake_engine(stall=True), s)["status"] == "hang"
+    out = fuzzgen.run_mode(_fake_engine(slow=True), s, budget=0.5)
+    assert out["status"] == "slow" and 0 < out["events"] < 50
     out = fuzzgen.run_mode(_fake_engine(crash=True), s)
     assert out["status"] == "internal" and "KeyError" in out["message"]
     assert fuzzgen.run_mode(_fake_engine(leak=True), s)["mass_error"] is not None
@@ -194,8 +200,9 @@ FLOAT_REFUSALS = 0.05
 @pytest.mark.slow
 @pytest.mark.parametrize("which", SLICES)
 def test_no_hangs(which):
-    """No run stalls: never more than 200 events at one time, and every run returns."""
-    bad = [r for r in results(which) if "hang" in (r["exact"]["status"], r["float"]["status"])]
+    """No run stalls: never more than 200 events at one time, and every run returns within its
+    wall-clock budget."""
+    bad = [r for r in results(which) if {"hang", "slow"} & {r["exact"]["status"], r["float"]["status"]}]
     assert not bad, failures(which, bad, lambda r: r["exact"]["message"] or r["float"]["message"])
 
 
