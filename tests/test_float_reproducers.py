@@ -12,7 +12,9 @@ from fractions import Fraction as F
 import pytest
 
 import thickflow_events as tfe
+from thickflow_events import laws
 from thickflow_events.policy import FloatPolicy
+from thickflow_events.static import StaticProfile
 from thickflow_events.zone import Zone
 
 import fuzzgen
@@ -31,6 +33,10 @@ REPRODUCERS = {
     900006535: "a trail sliver of one ulp",
     # the same, 1.6e-11 wide: the front read the sliver's slope, rounded above theta_f
     900006932: "a trail sliver within rounding",
+    # a front met a stretch of ground 1e-7 wide between two heights of 10: its slope, read off
+    # them, lay 6e-6 of itself above theta_f (their rounding), and the regime-B law refused it
+    900006228: "the slope of a narrow stretch, within its rounding of theta_f",
+    1797828142: "the slope of a narrow stretch, within its rounding of theta_f",
 }
 
 
@@ -80,3 +86,25 @@ def test_a_zero_within_the_grown_rounding_of_r_before_the_front_is_the_fronts():
     assert Zone._zero_along(pol, t, 4.466249592383065e-09, pieces, end, None, 14.994036448178129) is None
     found = Zone._zero_along(pol, t, 4.466249592383065e-09 * 0.99, pieces, end, None, 14.994036448178129)
     assert found is not None and found[0] < end - 0.04
+
+
+def test_a_slope_read_off_close_heights_is_theta_f_within_their_rounding():
+    """Seed 900006228's ground: a stretch 1e-7 wide between heights near 10, whose slope reads
+    6e-6 of theta_f above it. Over that width the heights' rounding allows a slope error of
+    2e-4, so the laws read theta_f. The same slope over a stretch of width 1 is steeper than
+    theta_f beyond rounding, and stays as it is (control); exact mode has no such allowance."""
+    m = tfe.ThickFlow(1 / 60, 0.5, 1 / 3)
+    pol = m.policy
+    steep = (1 / 3) * (1 + 6e-6)
+    assert laws.static_slope(m, steep, pol.slope_rounding(10.0, 1e-7)) == 1 / 3
+    assert laws.static_slope(m, steep, pol.slope_rounding(10.0, 1.0)) == steep
+    assert laws.static_slope(m, steep) == steep
+    exact = tfe.ThickFlow(F(1, 60), F(1, 2), F(1, 3))
+    assert exact.policy.slope_rounding(F(10), F(1, 10**7)) == 0
+    assert laws.static_slope(exact, F(1, 3) + F(1, 10**9), 0) == F(1, 3) + F(1, 10**9)
+
+
+def test_the_ground_gives_the_width_of_the_piece_it_reads_a_slope_off():
+    g = StaticProfile([(-2.0, 0.0, 0.0), (-1e-7, 1.0, 1.0), (0.0, 1.0 + 1e-7 / 3, 1.0)])
+    assert g.width_left(-0.5e-7) == 1e-7 and g.width_left(-1.0) == 2.0 - 1e-7
+    assert g.width_left(-3.0) is None and g.width_left(1.0) is None

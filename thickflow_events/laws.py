@@ -306,13 +306,16 @@ def above_repose(model, slope):
     return slope - model.theta_f
 
 
-def static_slope(model, g_slope):
+def static_slope(model, g_slope, rounding=0):
     """A static slope as the laws read it. A pile cannot stand steeper than theta_f, and a critical
     one lies exactly at it: in float mode a slope within rounding of theta_f (or above it by no more
-    than the laws' allowance) is theta_f itself, so that a critical pile emits exactly what the laws
-    say over it, with no spurious deficit for the wall to amplify."""
+    than the laws' allowance, or than ``rounding``, the slope's own rounding when it was read off
+    two heights close together) is theta_f itself, so that a critical pile emits exactly what the
+    laws say over it, with no spurious deficit for the wall to amplify."""
     theta = model.theta_f
-    if g_slope > theta - model.policy.threshold(theta) and not g_slope > theta + _slack(model, theta):
+    slack = _slack(model, theta)
+    if g_slope > theta - model.policy.threshold(theta) and not g_slope > theta + (
+            rounding if rounding > slack else slack):
         return theta
     return g_slope
 

@@ -90,6 +90,10 @@ class ExactPolicy:
         """The allowance for comparing a slope with the regime threshold ``value``: always 0."""
         return 0
 
+    def slope_rounding(self, height, width):
+        """The rounding of a slope read off two heights ``width`` apart: none."""
+        return 0
+
     def doubt(self, magnitude, rate, when):
         """The rounding of the time at which r decays to 0 at ``rate``: none."""
         return 0
@@ -165,6 +169,13 @@ class FloatPolicy:
     def threshold(self, value) -> float:
         """The allowance for comparing a slope with the regime threshold ``value`` (a few ulps)."""
         return THRESHOLD_ROUNDING * abs(value)
+
+    def slope_rounding(self, height, width) -> float:
+        """The rounding of a slope read off two heights of size ``height``, ``width`` apart: each
+        height is known to ``R_ROUNDING`` of itself (they are values of h the zones left), so the
+        slope to ``2 R_ROUNDING |height| / width``, which is large on a narrow stretch. 0 when
+        ``width`` is None (a slope given by a law, not read off heights)."""
+        return 2 * R_ROUNDING * abs(height) / width if width else 0.0
 
     def doubt(self, magnitude, rate, when) -> float:
         """The rounding of the time ``when`` at which r decays to 0 at ``rate`` (< 0).

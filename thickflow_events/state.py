@@ -155,7 +155,10 @@ class RunState:
             nxt = None
         if tail is not None and tail.trail is not None and nxt is not None and nxt < tail.trail[0]:
             nxt = tail.trail[0]
-        return g.value_left(x), laws.static_slope(self.model, g.slope_left(x)), nxt
+        h = g.value_left(x)
+        pol = self.policy
+        rounding = 0 if pol.exact else pol.slope_rounding(h, g.width_left(x))
+        return h, laws.static_slope(self.model, g.slope_left(x), rounding), nxt
 
     def clip_trail(self, tail, low) -> None:
         """The front above rolled down to ``low`` over the tail's pending trail: the trail starts there now."""

@@ -121,6 +121,37 @@ class StaticProfile:
             return self.floor - self.floor
         return (self.left[i] - self.right[i - 1]) / (xs[i] - xs[i - 1])
 
+    def width_left(self, x: Value) -> Value | None:
+        """The width of the piece just left of ``x``, whose slope ``slope_left`` gives.
+
+        Parameters
+        ----------
+        x : number
+            The place.
+
+        Returns
+        -------
+        number or None
+            The distance between the piece's two breakpoints; None on the flat floor and right of
+            the last point, where the slope is not read off two heights.
+
+        Notes
+        -----
+        Runtime complexity: O(log n).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(-1, 2), F(1), F(1)), (F(0), F(1), F(1))])
+        >>> g.width_left(F(-1)), g.width_left(F(-3)) is None
+        (Fraction(3, 2), True)
+        """
+        xs = self.xs
+        i = bisect_left(xs, x)
+        if i == 0 or i == len(xs):
+            return None
+        return xs[i] - xs[i - 1]
+
     def breaks_around(self, x: Value) -> list[Value]:
         """The breakpoints on either side of ``x``, for snapping a place to one.
 
