@@ -36,7 +36,6 @@ REPRODUCERS = {
     # a front met a stretch of ground 1e-7 wide between two heights of 10: its slope, read off
     # them, lay 6e-6 of itself above theta_f (their rounding), and the regime-B law refused it
     900006228: "the slope of a narrow stretch, within its rounding of theta_f",
-    1797828142: "the slope of a narrow stretch, within its rounding of theta_f",
 }
 
 
@@ -106,5 +105,40 @@ def test_a_slope_read_off_close_heights_is_theta_f_within_their_rounding():
 
 def test_the_ground_gives_the_width_of_the_piece_it_reads_a_slope_off():
     g = StaticProfile([(-2.0, 0.0, 0.0), (-1e-7, 1.0, 1.0), (0.0, 1.0 + 1e-7 / 3, 1.0)])
-    assert g.width_left(-0.5e-7) == 1e-7 and g.width_left(-1.0) == 2.0 - 1e-7
-    assert g.width_left(-3.0) is None and g.width_left(1.0) is None
+    # the slope read off the two heights carries their rounding: 9e-10 off 1/3 here,
+    # which slope_rounding allows for (2e-12 * 1 / 1e-7 = 2e-5)
+    slope, width = g.piece_left(-0.5e-7)
+    assert width == 1e-7 and slope == ((1.0 + 1e-7 / 3) - 1.0) / 1e-7
+    assert 1e-10 < abs(slope - 1 / 3) < FloatPolicy(slope=1.0, speed=1.0).slope_rounding(1.0, width)
+    assert g.piece_left(-1.0) == (1.0 / (2.0 - 1e-7), 2.0 - 1e-7)
+    assert g.piece_left(-3.0) == (0.0, None) and g.piece_left(1.0) == (0.0, None)
+
+
+def test_a_regime_changes_at_the_event_that_brings_r_to_within_its_rounding_of_0():
+    """Seed 900006437 (a critical pile in a closed cell): a downhill break arriving at a front's
+    step brings r- to 0 there, and the front turns to regime B at that instant. In floats r- was
+    left within its rounding of 0, and the front turned 3.9e-8 later, after emitting one more
+    uphill segment, 3e-9 wide: the float run then had a break the exact run has not, and refused
+    the state 250 events on. The float events must follow the exact ones, kind for kind."""
+    scen = fuzzgen.scenario(900006437, tfe)
+    runs = []
+    for s in (scen, fuzzgen.floated(scen)):
+        sim = tfe.Simulation(tfe.ThickFlow(*s["model"]), **s["kwargs"])
+        runs.append(sim.run_events(60))
+    exact, approx = runs
+    assert [e.kind for e in approx] == [e.kind for e in exact]
+    assert all(abs(f.time - float(e.time)) <= 1e-9 * float(e.time) for e, f in zip(exact, approx))
+
+
+def test_r_within_its_rounding_of_0_has_reached_it():
+    """``RunState.r_zero``: r of 1e-14 among terms of size 10, falling at 1e-6, is 0 now (its
+    rounding is 1e-11); r of 1e-9 reaches 0 a millisecond later (control); exact mode waits for
+    r to reach 0 exactly."""
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0)
+    state = sim.state
+    when, doubt = state.r_zero(10.0, 5.0, 1e-14, -1e-6)
+    assert when == 5.0 and doubt > 1e-8
+    assert state.r_zero(10.0, 5.0, 1e-9, -1e-6)[0] == 5.0 + 1e-3
+    assert state.r_zero(10.0, 5.0, 1e-9, 1e-6) == (None, 0)
+    exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1)).state
+    assert exact.r_zero(F(10), F(5), F(1, 10**14), F(-1, 10**6)) == (F(5) + F(1, 10**8), 0)

@@ -487,10 +487,9 @@ class Front(Boundary):
         if self.regime is Regime.A:
             rate = laws.front_regime_A_rate(m, g_slope)
             _, h, _, _, r_minus = z.edge_state(m, 0, t)
-            when = decay_time(t, r_minus, rate)
+            when, doubt = state.r_zero(h, t, r_minus, rate)
             if when is not None:
                 best = _earlier(best, (when, K.FRONT_A_TO_B), pol)
-                doubt = state.r_doubt(h, t, rate, when)
         else:
             if self.regime is not Regime.B:
                 nxt = None
@@ -669,11 +668,11 @@ class Tail(Boundary):
         if self.regime is Regime.A:
             _, h, D, _, r_minus = z.edge_state(m, -1, t)
             rate = laws.tail_regime_A_rate(m, D)
-            when = decay_time(t, r_minus, rate)
+            when, doubt = state.r_zero(h, t, r_minus, rate)
             if when is not None:
                 best = _earlier(best, (when, K.TAIL_A_TO_B), pol)
                 if best[1] is K.TAIL_A_TO_B:
-                    self.doubt = state.r_doubt(h, t, rate, when)
+                    self.doubt = doubt
         return best
 
     def fire(self, state, kind, t):

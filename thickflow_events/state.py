@@ -19,6 +19,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from . import laws
+from .kinematics import decay_time
 from .boundaries import InflowSchedule, InflowWall
 from .family import BoundaryPath, Family
 from .zone import Zone
@@ -156,9 +157,8 @@ class RunState:
         if tail is not None and tail.trail is not None and nxt is not None and nxt < tail.trail[0]:
             nxt = tail.trail[0]
         h = g.value_left(x)
-        pol = self.policy
-        rounding = 0 if pol.exact else pol.slope_rounding(h, g.width_left(x))
-        return h, laws.static_slope(self.model, g.slope_left(x), rounding), nxt
+        slope, width = g.piece_left(x)
+        return h, laws.static_slope(self.model, slope, self.policy.slope_rounding(h, width)), nxt
 
     def clip_trail(self, tail, low) -> None:
         """The front above rolled down to ``low`` over the tail's pending trail: the trail starts there now."""
@@ -203,6 +203,17 @@ class RunState:
     def r_doubt(self, h, t, rate, when):
         """The rounding of the time ``when`` at which r, near height h at time t, decays at ``rate``."""
         return self.policy.doubt(laws.rolling_magnitude(self.model, h, t), rate, when)
+
+    def r_zero(self, h, t, r, rate):
+        """``(when, doubt)``: when r (near height h, at time t) falling at ``rate`` reaches 0, and the
+        rounding of that time; ``(None, 0)`` when it does not fall. In float mode r within its
+        rounding of 0 has reached it: ``when`` is t itself, so that a regime does not change a
+        rounding later than the event that brought r to 0, leaving a sliver behind."""
+        when = decay_time(t, r, rate)
+        if when is None:
+            return None, 0
+        doubt = self.r_doubt(h, t, rate, when)
+        return (t if t < when <= t + doubt else when), doubt
 
     def r_slack(self, h, t):
         """The rounding allowance of r = u - c t - k h at height h and time t (0 in exact mode)."""

@@ -115,14 +115,10 @@ class StaticProfile:
         >>> g.slope_left(F(-1)), g.slope_left(F(-3))
         (Fraction(1, 2), Fraction(0, 1))
         """
-        xs = self.xs
-        i = bisect_left(xs, x)
-        if i == 0 or i == len(xs):
-            return self.floor - self.floor
-        return (self.left[i] - self.right[i - 1]) / (xs[i] - xs[i - 1])
+        return self.piece_left(x)[0]
 
-    def width_left(self, x: Value) -> Value | None:
-        """The width of the piece just left of ``x``, whose slope ``slope_left`` gives.
+    def piece_left(self, x: Value) -> tuple[Value, Value | None]:
+        """The slope of the piece just left of ``x``, and the width it was read over.
 
         Parameters
         ----------
@@ -131,9 +127,10 @@ class StaticProfile:
 
         Returns
         -------
-        number or None
-            The distance between the piece's two breakpoints; None on the flat floor and right of
-            the last point, where the slope is not read off two heights.
+        (number, number or None)
+            The slope (as ``slope_left``) and the distance between the piece's two breakpoints;
+            the width is None on the flat floor and right of the last point, where the slope is
+            not read off two heights.
 
         Notes
         -----
@@ -142,15 +139,16 @@ class StaticProfile:
         Examples
         --------
         >>> from fractions import Fraction as F
-        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(-1, 2), F(1), F(1)), (F(0), F(1), F(1))])
-        >>> g.width_left(F(-1)), g.width_left(F(-3)) is None
-        (Fraction(3, 2), True)
+        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(-1, 2), F(3), F(3)), (F(0), F(3), F(3))])
+        >>> g.piece_left(F(-1)), g.piece_left(F(-3))
+        ((Fraction(2, 1), Fraction(3, 2)), (Fraction(0, 1), None))
         """
         xs = self.xs
         i = bisect_left(xs, x)
         if i == 0 or i == len(xs):
-            return None
-        return xs[i] - xs[i - 1]
+            return self.floor - self.floor, None
+        width = xs[i] - xs[i - 1]
+        return (self.left[i] - self.right[i - 1]) / width, width
 
     def breaks_around(self, x: Value) -> list[Value]:
         """The breakpoints on either side of ``x``, for snapping a place to one.
