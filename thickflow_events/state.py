@@ -19,9 +19,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from . import laws
-from .kinematics import decay_time
 from .boundaries import InflowSchedule, InflowWall
 from .family import BoundaryPath, Family
+from .kinematics import decay_time
 from .zone import Zone
 
 if TYPE_CHECKING:
