@@ -200,10 +200,6 @@ class RunState:
                 return mark
         return x
 
-    def r_doubt(self, h, t, rate, when):
-        """The rounding of the time ``when`` at which r, near height h at time t, decays at ``rate``."""
-        return self.policy.doubt(laws.rolling_magnitude(self.model, h, t), rate, when)
-
     def r_zero(self, h, t, r, rate):
         """``(when, doubt)``: when r (near height h, at time t) falling at ``rate`` reaches 0, and the
         rounding of that time; ``(None, 0)`` when it does not fall. In float mode r within its
@@ -212,7 +208,7 @@ class RunState:
         when = decay_time(t, r, rate)
         if when is None:
             return None, 0
-        doubt = self.r_doubt(h, t, rate, when)
+        doubt = self.policy.doubt(laws.rolling_magnitude(self.model, h, t), rate, when)
         return (t if t < when <= t + doubt else when), doubt
 
     def r_slack(self, h, t):

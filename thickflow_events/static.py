@@ -35,8 +35,8 @@ class StaticProfile:
     --------
     >>> from fractions import Fraction as F
     >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))])
-    >>> g.value_left(F(-1)), g.slope_left(F(-1)), g.break_below(F(-1))
-    (Fraction(1, 2), Fraction(1, 2), Fraction(-2, 1))
+    >>> g.value_left(F(-1)), g.piece_left(F(-1)), g.break_below(F(-1))
+    (Fraction(1, 2), (Fraction(1, 2), Fraction(2, 1)), Fraction(-2, 1))
     >>> g.assign(F(-1), F(0), F(1, 4), F(1)); g.value_left(F(-1, 2))
     Fraction(5, 8)
     """
@@ -91,32 +91,6 @@ class StaticProfile:
         y0, y1 = self.right[i - 1], self.left[i]
         return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 
-    def slope_left(self, x: Value) -> Value:
-        """The slope of the piece just left of ``x``.
-
-        Parameters
-        ----------
-        x : number
-            The place.
-
-        Returns
-        -------
-        number
-            The slope there; 0 on the flat floor and right of the last point.
-
-        Notes
-        -----
-        Runtime complexity: O(log n).
-
-        Examples
-        --------
-        >>> from fractions import Fraction as F
-        >>> g = StaticProfile([(F(-2), F(0), F(0)), (F(0), F(1), F(1))])
-        >>> g.slope_left(F(-1)), g.slope_left(F(-3))
-        (Fraction(1, 2), Fraction(0, 1))
-        """
-        return self.piece_left(x)[0]
-
     def piece_left(self, x: Value) -> tuple[Value, Value | None]:
         """The slope of the piece just left of ``x``, and the width it was read over.
 
@@ -128,9 +102,9 @@ class StaticProfile:
         Returns
         -------
         (number, number or None)
-            The slope (as ``slope_left``) and the distance between the piece's two breakpoints;
-            the width is None on the flat floor and right of the last point, where the slope is
-            not read off two heights.
+            The slope, and the distance between the piece's two breakpoints; on the flat floor
+            and right of the last point the slope is 0 and the width None (the slope is not read
+            off two heights there).
 
         Notes
         -----

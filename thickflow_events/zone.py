@@ -293,7 +293,7 @@ class Zone:
         for rate, nxt, jump in pieces:
             if grazed is not None:
                 if not rate > 0 and (end is None or tc < end - pol.slack("t", end) - grazed):
-                    return None if bound is not None and tc > bound else (tc, None, grazed)
+                    return tc, None, grazed       # tc <= bound: a crossing past it returned above
                 grazed = None
             crossing = nxt is not None and (end is None or nxt < end)
             stop = nxt if crossing else end
