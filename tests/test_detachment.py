@@ -1,9 +1,11 @@
-"""The detachment certificate: bounding each break's zero time, and looking no further than the
-zone's horizon (its watchers' next events), change which breaks are followed, never the events."""
+"""The detachment certificate: bounding each break's zero time, keeping the bounds from one
+certificate to the next, and looking no further than the zone's horizon (its watchers' next
+events), change which breaks are followed, never the events."""
 
 import pytest
 
 import thickflow_events as tfe
+from thickflow_events.family import Family
 from thickflow_events.zone import Zone
 
 import fuzzgen
@@ -12,7 +14,8 @@ import fuzzgen
 SEEDS = [3, 5, 39, 82, 121, 129]
 EVENTS = 400
 
-BOUND = Zone.__dict__["_candidate"].__func__
+BOUND = Zone.__dict__["_bound"].__func__
+TAKE_CHANGES = Family.take_changes
 
 
 def events(seed):
@@ -34,11 +37,11 @@ def events(seed):
 
 def with_bound(monkeypatch, bound):
     """Run every seed with ``bound`` in place of the zone's bound on a break's zero time."""
-    monkeypatch.setattr(Zone, "_candidate", staticmethod(bound))
+    monkeypatch.setattr(Zone, "_bound", staticmethod(bound))
     try:
         return {seed: events(seed) for seed in SEEDS}
     finally:
-        monkeypatch.setattr(Zone, "_candidate", staticmethod(BOUND))
+        monkeypatch.setattr(Zone, "_bound", staticmethod(BOUND))
 
 
 @pytest.fixture(scope="module")
@@ -46,9 +49,9 @@ def pruned():
     return {seed: events(seed) for seed in SEEDS}
 
 
-def follow_every_break(candidates, pol, t, limit, floor, fall, end, order, follow):
+def follow_every_break(pol, t, floor, fall, magnitude):
     """No bound at all: every break is followed to its first zero."""
-    candidates.append((t, order, end, follow))
+    return t
 
 
 def test_the_seeds_detach(pruned):
@@ -63,9 +66,24 @@ def test_bounding_breaks_gives_exactly_the_events_of_following_every_break(prune
 
 def test_a_bound_too_late_is_caught(pruned, monkeypatch):
     """Negative control: a bound twice as late as r allows skips breaks that do reach 0 first."""
-    def too_late(candidates, pol, t, limit, floor, fall, end, order, follow):
-        BOUND(candidates, pol, t, limit, 2 * floor, fall, end, order, follow)
+    def too_late(pol, t, floor, fall, magnitude):
+        return BOUND(pol, t, 2 * floor, fall, magnitude)
     wrong = with_bound(monkeypatch, too_late)
+    assert [s for s in SEEDS if wrong[s] != pruned[s]]
+
+
+def test_keeping_the_bounds_gives_exactly_the_events_of_recomputing_them(pruned, monkeypatch):
+    """Exact runs: a zone that recomputes every break's bound at every certificate (as if its
+    families had been rebuilt each time) gives the same events as one that keeps them."""
+    monkeypatch.setattr(Family, "take_changes", lambda self: (TAKE_CHANGES(self)[:2] + (True,)))
+    assert {seed: events(seed) for seed in SEEDS} == pruned
+
+
+def test_a_bound_kept_past_a_change_of_the_other_family_is_caught(pruned, monkeypatch):
+    """Negative control: a kept bound that is not cut back when the other family changes ahead of
+    its break (a segment emitted or absorbed at an end) skips breaks that do reach 0 first."""
+    monkeypatch.setattr(Family, "take_changes", lambda self: (None, None, TAKE_CHANGES(self)[2]))
+    wrong = {seed: events(seed) for seed in SEEDS}
     assert [s for s in SEEDS if wrong[s] != pruned[s]]
 
 
@@ -108,3 +126,24 @@ def test_a_zone_not_recertified_with_its_watchers_is_caught(monkeypatch):
         except tfe.InvariantError as exc:
             caught.append(exc.invariant)
     assert caught and set(caught) == {"zones"}
+
+
+def test_a_family_reports_where_it_changed_and_then_forgets():
+    """``take_changes`` gives the highest coordinate changed at the lower end and the lowest at the
+    upper end since the last call; a split, or a zero-width end segment replaced, is a rebuild."""
+    from fractions import Fraction as F
+    fam = Family("uphill", F(1))
+    fam.start(F(1, 2), F(0), F(0), F(0))
+    assert fam.take_changes() == (None, None, False)
+    fam.emit_lower(F(-3), F(1, 4), fam.value(0, F(-3)), F(0), F(-3), F(1, 4))
+    fam.emit_lower(F(-5), F(1, 8), fam.value(0, F(-5)), F(0), F(-5), F(3, 8))
+    fam.emit_upper(F(2), F(3, 4), fam.value(0, F(2)), F(0), F(2), F(-1, 4))
+    fam.emit_upper(F(4), F(1), fam.value(-1, F(4)), F(0), F(4), F(-1, 2))
+    assert fam.take_changes() == (F(-3), F(2), False)         # every change lies below -3 or above 2
+    assert fam.take_changes() == (None, None, False)
+    fam.absorb_upper(F(1), F(5))
+    assert fam.take_changes() == (None, F(4), False)
+    fam.emit_lower(F(-5), F(1, 16), fam.value(0, F(-5)), F(0), F(-5), F(7, 16))   # on the lowest break
+    assert fam.take_changes() == (F(-5), None, True)
+    fam.split(F(0), F(1), [])
+    assert fam.take_changes()[2] is True

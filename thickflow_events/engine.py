@@ -838,6 +838,7 @@ class Simulation:
         state = self._state
         owners = [state.schedule]
         for z in state.zones:
+            z.forget()
             owners += [z.lower, z.upper, z]
         self._reschedule(owners)
 

@@ -21,6 +21,8 @@ from .kinematics import coordinate, position
 
 __all__ = ["Family", "BreakPath", "BoundaryPath"]
 
+_UNCHANGED = (None, None, False)
+
 
 @dataclass(frozen=True, slots=True)
 class BreakPath:
@@ -70,7 +72,7 @@ class Family:
     ([Fraction(-3, 1)], Fraction(-1, 1), Fraction(-7, 4))
     """
 
-    __slots__ = ("name", "speed", "segments", "breaks", "born", "ended")
+    __slots__ = ("name", "speed", "segments", "breaks", "born", "ended", "_changes")
 
     def __init__(self, name: str, speed, ended: list | None = None):
         self.name = name
@@ -79,6 +81,41 @@ class Family:
         self.breaks = deque()
         self.ended = ended
         self.born = deque() if ended is not None else None
+        self._changes = None           # [lower, upper, rebuilt] since ``take_changes`` (None: nothing)
+
+    # --- what changed --------------------------------------------------------------------------
+
+    def take_changes(self):
+        """``(lower, upper, rebuilt)`` since the last call, and forget them.
+
+        ``lower`` is the highest coordinate below which the invariant changed at the lower end (a
+        segment emitted there, replaced or absorbed), ``upper`` the lowest above which it changed
+        at the upper end; None when that end did not change. Everything between the two is as it
+        was. ``rebuilt`` is True when the family changed in any other way (it was split, or the
+        segment beside an end break was replaced): then nothing known of it before holds.
+        """
+        changes = self._changes
+        if changes is None:
+            return _UNCHANGED
+        self._changes = None
+        return tuple(changes)
+
+    def _changed(self, end, q) -> None:
+        """Record that the invariant changed beyond coordinate q at one end (0: below, -1: above)."""
+        changes = self._changes
+        if changes is None:
+            self._changes = changes = [None, None, False]
+        side = 0 if end == 0 else 1
+        old = changes[side]
+        if old is None or (q > old if end == 0 else q < old):
+            changes[side] = q
+
+    def _rebuild(self) -> None:
+        """Record that the family changed otherwise than at one end."""
+        changes = self._changes
+        if changes is None:
+            self._changes = changes = [None, None, False]
+        changes[2] = True
 
     # --- positions -----------------------------------------------------------------------------
 
@@ -155,8 +192,10 @@ class Family:
         segs, brks = self.segments, self.breaks
         if segs[end][:2] == seg[:2]:
             return False
+        self._changed(end, q)
         if brks and brks[end] == q:
             # the end segment has zero width: replace it, and merge if it now equals its neighbour
+            self._rebuild()
             neighbour = segs[1] if end == 0 else segs[-2]
             self._pop(end)
             if neighbour[:2] == seg[:2]:
@@ -187,6 +226,7 @@ class Family:
     def _close(self, end, t, x, absorbed=True):
         """Remove the break at the given end and record its path."""
         q = self.breaks.popleft() if end == 0 else self.breaks.pop()
+        self._changed(end, q)
         if self.born is not None:
             t0, x0 = self.born.popleft() if end == 0 else self.born.pop()
             if t0 != t:
@@ -217,6 +257,7 @@ class Family:
         contains q goes to both parts.
         """
         upper = Family(self.name, self.speed, ended)
+        self._rebuild()
         lo = bisect_left(self.breaks, q - tol)
         hi = bisect_right(self.breaks, q + tol)
         brks, segs = list(self.breaks), list(self.segments)

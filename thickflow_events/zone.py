@@ -23,7 +23,7 @@ from __future__ import annotations
 from . import laws
 from .boundaries import Front, Tail, land_on_ground
 from .events import EventKind, Fired, Regime
-from .kinematics import decay_time
+from .kinematics import crossing_time, decay_time
 
 __all__ = ["Zone"]
 
@@ -34,7 +34,7 @@ class Zone:
     ``split_at`` is the place of the detachment its certificate found, if any.
     """
 
-    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt", "due", "looked_to")
+    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt", "due", "looked_to", "_bounds")
 
     def __init__(self, up, down, lower, upper):
         self.up, self.down = up, down
@@ -43,6 +43,7 @@ class Zone:
         self.doubt = 0
         self.due = None
         self.looked_to = None              # the horizon its last certificate was computed to
+        self._bounds = ({}, {})            # the bound of each break's zero time: downhill, uphill
         self.lower = self.upper = None
         self.set_lower(lower)
         self.set_upper(upper)
@@ -100,6 +101,13 @@ class Zone:
         return not state.is_wall(self.upper) and state.policy.same(self.lower.x(t), self.upper.x(t), "x")
 
     # --- the interior certificate --------------------------------------------------------------
+
+    def forget(self) -> None:
+        """Drop the bounds kept from earlier certificates (after the families changed behind the
+        zone's back: the fast path edits them in place)."""
+        self._bounds = ({}, {})
+        self.up.take_changes()
+        self.down.take_changes()
 
     def dependents(self, state):
         """No other owner's certificate depends on the zone's next event."""
@@ -159,87 +167,85 @@ class Zone:
         Returns ``(time, x, doubt)`` or None (doubt: the rounding of that time); x is ``("step", x)``
         when a crossing of a step of h drops r below 0 at once.
 
-        Each break is first given a lower bound of its zero time: r now, less every drop of r at a
-        crossing still ahead of it, falling at the fastest rate ahead of it. Breaks are followed in
+        Each break carries a lower bound of its zero time (``_bound``): r, less every drop of r at
+        a crossing still ahead of it, falling at the fastest rate ahead of it. The bound holds for
+        the other family as it stands, its end segment extended; it is kept from one certificate to
+        the next, and recomputed only once the break could have reached a part of
+        the other family that changed since, or once it lies in the past. Breaks are followed in
         the order of their bounds, and a break whose bound lies after the best zero found so far,
-        or after it leaves the zone, is not followed at all. Runtime complexity: O((n_u + n_d)
-        log(n_u + n_d)) for the bounds, plus O(n_u + n_d) for each break that is followed.
+        after the zone's horizon, or after it leaves the zone, is not followed at all. Runtime
+        complexity: O(n_u + n_d) for the bounds kept, O(n_u + n_d) more when one is recomputed,
+        O((n_u + n_d) log(n_u + n_d)) to order the breaks followed, plus O(n_u + n_d) for each.
         """
         m = state.model
         pol = state.policy
         up, down = self.up, self.down
         lo, hi = self.lower, self.upper
         xl, xh = self.interval(t)
-        zero = m.zero
-        uq = list(up.breaks)
-        dq = list(down.breaks)
-        nu, nd = len(uq), len(dq)
-        ux = [up.x_of(q, t) for q in uq]
-        dx = [down.x_of(q, t) for q in dq]
-        gap = up.speed - down.speed                           # closing speed v_u + v
-        # Each family's table is built only when the other family has breaks to follow through it.
-        if nd:
-            # along a downhill break in uphill segment i: the rates ahead are those of segments
-            # i..0, the drops of r those at the uphill breaks i-1..0
-            rate_d = [laws.rolling_rate_on_downhill(m, up.offset(n)) for n in range(nu + 1)]
-            jump_d = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
-            fall_d, drop_d = [rate_d[0]], [zero]
-            for n in range(1, nu + 1):
-                fall_d.append(min(fall_d[-1], rate_d[n]))
-                drop_d.append(drop_d[-1] + min(jump_d[n - 1], zero))
-        if nu:
-            # along an uphill break in downhill segment j: the rates of segments j..nd, the drops
-            # at j..nd-1
-            rate_u = [laws.rolling_rate_on_uphill(m, down.offset(n)) for n in range(nd + 1)]
-            jump_u = [down.jump(n) for n in range(nd)]
-            fall_u, drop_u = [rate_u[nd]], [zero]
-            for n in range(nd - 1, -1, -1):
-                fall_u.append(min(fall_u[-1], rate_u[n]))
-                drop_u.append(drop_u[-1] + min(jump_u[n], zero))
-            fall_u.reverse()
-            drop_u.reverse()
-
-        def leave(x, speed):
-            """When a characteristic at x with this speed meets an edge that comes toward it."""
-            out = None
-            if lo.speed > speed:
-                out = t + (x - xl) / (lo.speed - speed)
-            if hi.speed < speed:
-                when = t + (xh - x) / (speed - hi.speed)
-                out = when if out is None or when < out else out
-            return out
-
-        # r at each break now: h from the uphill segment there, R = r + k h from the downhill one
-        # (the lower of the two sides at a downhill break); the size of r's terms only in float mode
-        exact = pol.exact
-        candidates = []                                       # (bound, order, ...) of each break
-        for j, x in enumerate(dx):
-            q, qu = dq[j], up.q_of(x, t)
-            i = up.index_left(qu)
-            h = self.h_on(m, qu, t, i)
-            r = laws.rolling_thickness(m, min(self.R_on(m, q, t, j), self.R_on(m, q, t, j + 1)), h)
-            self._candidate(candidates, pol, t, limit, r + drop_d[i], fall_d[i], leave(x, down.speed), j,
-                            (down, q, r, 0 if exact else laws.rolling_magnitude(m, h, t), i))
-        for i, x in enumerate(ux):
-            q, qd = uq[i], down.q_of(x, t)
-            j = down.index_right(qd)
-            h = self.h_on(m, q, t, i)
-            r = laws.rolling_thickness(m, self.R_on(m, qd, t, j), h)
-            self._candidate(candidates, pol, t, limit, r + drop_u[j], fall_u[j], leave(x, up.speed), nd + i,
-                            (up, q, r, 0 if exact else laws.rolling_magnitude(m, h, t), j))
+        up_low, _, up_rebuilt = up.take_changes()             # what a downhill break meets ahead
+        _, down_high, down_rebuilt = down.take_changes()      # what an uphill break meets ahead
+        kept_d, kept_u = self._bounds
+        if up_rebuilt or down_rebuilt:
+            kept_d, kept_u = {}, {}
+        nd = len(down.breaks)
+        tables = [None, None]              # the rates ahead along each family, built when needed
+        candidates = []                    # (bound, order, end, family, q)
+        fresh = {}                         # order -> (r, magnitude, segment) computed now
+        slack = None if pol.exact else pol.slack
+        lo_s, hi_s = lo.speed, hi.speed
+        dx, ux = [], []
+        new_d, new_u = {}, {}
+        for fam, side, xs, kept, new, changed, other in ((down, 0, dx, kept_d, new_d, up_low, up),
+                                                         (up, 1, ux, kept_u, new_u, down_high, down)):
+            speed, x_of, order = fam.speed, fam.x_of, nd * side
+            for n, q in enumerate(fam.breaks):
+                x = x_of(q, t)
+                xs.append(x)
+                # when the break meets an edge that comes toward it (None: never)
+                end = t + (x - xl) / (lo_s - speed) if lo_s > speed else None
+                if hi_s < speed:
+                    when = t + (xh - x) / (speed - hi_s)
+                    end = when if end is None or when < end else end
+                if end is not None and end <= t:
+                    continue                  # it meets an edge now: its r is that edge's to read
+                # the bound kept holds until the break reaches the part of the other family that
+                # changed since (``changed``), and no later; one in the past is recomputed
+                low = kept.get(q, False)
+                if low is not False and changed is not None:
+                    reach = crossing_time(q, speed, changed, other.speed)
+                    if slack is not None:
+                        reach -= slack("t", reach)
+                    if low is None or reach < low:
+                        low = reach
+                if low is False or (low is not None and low < t):
+                    table = tables[side] or self._rates_ahead(m, side, tables)
+                    r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
+                    low = self._bound(pol, t, r + table[3][k], table[2][k], magnitude)
+                new[q] = low
+                if low is not None and (end is None or low < end) and (limit is None or low <= limit):
+                    candidates.append((low, order + n, end, fam, q))
+        self._bounds = (new_d, new_u)
+        if not candidates:
+            return None
         candidates.sort(key=lambda c: c[0])
         best = None
-        for low, order, end, (fam, q, r, magnitude, n0) in candidates:
+        gap = up.speed - down.speed                           # closing speed v_u + v
+        for low, order, end, fam, q in candidates:
             bound = best[0] if best is not None else limit
             if bound is not None and low > bound:
                 break
-            if fam is down:
-                pieces = ((rate_d[n], t + (dx[order] - ux[n - 1]) / gap if n > 0 else None,
-                           jump_d[n - 1] if n > 0 else None) for n in range(n0, -1, -1))
+            side = 0 if fam is down else 1
+            rate, jump = (tables[side] or self._rates_ahead(m, side, tables))[:2]
+            n = order - nd * side
+            r, magnitude, n0 = fresh.get(order) or self._r_now(m, pol, side, n, q, (dx, ux)[side][n], t)
+            if side == 0:
+                x = dx[n]
+                pieces = ((rate[k], t + (x - ux[k - 1]) / gap if k > 0 else None,
+                           jump[k - 1] if k > 0 else None) for k in range(n0, -1, -1))
             else:
-                x = ux[order - nd]
-                pieces = ((rate_u[n], t + (dx[n] - x) / gap if n < nd else None,
-                           jump_u[n] if n < nd else None) for n in range(n0, nd + 1))
+                x = ux[n]
+                pieces = ((rate[k], t + (dx[k] - x) / gap if k < nd else None,
+                           jump[k] if k < nd else None) for k in range(n0, nd + 1))
             found = self._zero_along(pol, t, r, pieces, end, bound, magnitude)
             if found is not None and (best is None or found[0] < best[0]
                                       or (found[0] == best[0] and order < best[1])):
@@ -250,29 +256,71 @@ class Zone:
         x = fam.x_of(q, hit)
         return hit, (x if how is None else ("step", x)), doubt
 
-    @staticmethod
-    def _candidate(candidates, pol, t, limit, floor, fall, end, order, follow) -> None:
-        """Add a break to follow, with the earliest time its r could reach 0, unless it cannot
-        (or not by ``limit``, when given).
+    def _rates_ahead(self, m, side, tables):
+        """The rates of r along the breaks of one family (side 0: downhill, 1: uphill), by the
+        segment of the other family a break is in: ``(rates, jumps, fall, drop)``, where ``fall``
+        is the lowest rate ahead and ``drop`` the sum of the drops of r ahead. Stored in ``tables``.
 
-        ``floor`` is r now less every drop ahead, ``fall`` the lowest rate of r ahead, ``end`` when
-        the break leaves the zone (None: never). In float mode the bound is lowered by the
-        rounding of a decay time, so that a zero within rounding of it is still followed.
+        Ahead of a downhill break in uphill segment i lie segments i..0 and the uphill breaks
+        i-1..0; ahead of an uphill break in downhill segment j, segments j..nd and breaks j..nd-1.
         """
-        if end is not None and end <= t:
-            return                            # it meets an edge now: its r is that edge's to read
-        if floor > 0:
-            if not fall < 0:
-                return                                        # r never falls to 0 on this break
-            low = t + floor / -fall
-            low -= pol.slack("t", low) + pol.doubt(follow[3], fall, low)
-            if end is not None and low >= end:
-                return                                        # it leaves the zone first
-            if limit is not None and low > limit:
-                return                                        # not before the zone's horizon
+        zero = m.zero
+        if side == 0:
+            up = self.up
+            nu = len(up.breaks)
+            rate = [laws.rolling_rate_on_downhill(m, up.offset(n)) for n in range(nu + 1)]
+            jump = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
+            fall, drop = [rate[0]], [zero]
+            for n in range(1, nu + 1):
+                fall.append(min(fall[-1], rate[n]))
+                drop.append(drop[-1] + min(jump[n - 1], zero))
         else:
-            low = t
-        candidates.append((low, order, end, follow))
+            down = self.down
+            nd = len(down.breaks)
+            rate = [laws.rolling_rate_on_uphill(m, down.offset(n)) for n in range(nd + 1)]
+            jump = [down.jump(n) for n in range(nd)]
+            fall, drop = [rate[nd]], [zero]
+            for n in range(nd - 1, -1, -1):
+                fall.append(min(fall[-1], rate[n]))
+                drop.append(drop[-1] + min(jump[n], zero))
+            fall.reverse()
+            drop.reverse()
+        tables[side] = out = (rate, jump, fall, drop)
+        return out
+
+    def _r_now(self, m, pol, side, n, q, x, t):
+        """``(r, magnitude, segment)`` at break n of one family (side 0: downhill, 1: uphill) at x:
+        r, the size of its terms (float mode only; 0 in exact mode), and the segment of the other
+        family the break is in. h comes from the uphill segment there, R = r + k h from the
+        downhill one (at a downhill break, the lower of its two sides)."""
+        if side == 0:
+            up = self.up
+            qu = up.q_of(x, t)
+            k = up.index_left(qu)
+            h = self.h_on(m, qu, t, k)
+            r = laws.rolling_thickness(m, min(self.R_on(m, q, t, n), self.R_on(m, q, t, n + 1)), h)
+        else:
+            down = self.down
+            qd = down.q_of(x, t)
+            k = down.index_right(qd)
+            h = self.h_on(m, q, t, n)
+            r = laws.rolling_thickness(m, self.R_on(m, qd, t, k), h)
+        return r, (0 if pol.exact else laws.rolling_magnitude(m, h, t)), k
+
+    @staticmethod
+    def _bound(pol, t, floor, fall, magnitude):
+        """The earliest time a break's r could reach 0, or None when it cannot.
+
+        ``floor`` is r now less every drop ahead, ``fall`` the lowest rate of r ahead. In float
+        mode the bound is lowered by the rounding of a decay time (r is computed from terms of
+        size ``magnitude``), so that a zero within rounding of it is still followed.
+        """
+        if not floor > 0:
+            return t
+        if not fall < 0:
+            return None                                       # r never falls to 0 on this break
+        low = t + floor / -fall
+        return low - (pol.slack("t", low) + pol.doubt(magnitude, fall, low))
 
     @staticmethod
     def _zero_along(pol, t, r, pieces, end, bound, magnitude):
