@@ -20,6 +20,11 @@ from thickflow_events.zone import Zone
 import fuzzgen
 
 REPRODUCERS = {
+    # a front reached a closed wall, which reflected a step of h; a downhill break crossing the
+    # step had its r brought to 0 by the jump there, then stayed at 0 (the cell's r = 0 by its
+    # wall). In floats that read as r falling to 0 at the crossing: a detachment exact runs do
+    # not have, and 1.3 time units later the float run was refused
+    716723207: "a jump of r to 0 at a crossing",
     # r on a downhill break falls to 0 exactly at its crossing of an uphill break, and stays
     # there (a closed cell draining at its foot); in floats the zero came one rounding past the
     # crossing and was lost, and the float run later detached at another place
@@ -73,6 +78,30 @@ def test_in_exact_arithmetic_a_zero_at_a_crossing_is_found_and_one_past_it_is_no
     r = F(13636, 10**10) * cross
     assert Zone._zero_along(pol, t, r, pieces, F(8), None, 0)[0] == cross
     assert Zone._zero_along(pol, t, r + F(1, 10**20), pieces, F(8), None, 0) is None
+
+
+def test_a_jump_of_r_to_0_at_a_crossing_is_no_zero():
+    """Seed 716723207's break: r = 0.6167 falls at -0.00198 for 0.0305 to a crossing where a jump
+    of -0.6166 brings it to 0 within rounding, and it stays there: no zero, as in exact
+    arithmetic. The same r falling by its rate to 0 at that crossing is one (control)."""
+    pol = FloatPolicy(slope=0.1, speed=2.02).for_run(length=10.1, time=505.0, height=1.0)
+    t, cross, end, size = 136.90476190476187, 136.93526190476186, 139.9852619047619, 0.395436409712403
+    rate = -0.0019801980198019802
+    jumped = [(rate, cross, -0.6166427982083924), (-0.0, None, None)]
+    assert Zone._zero_along(pol, t, 0.6167031942479929, jumped, end, None, size) is None
+    fallen = [(rate, cross, 0.0), (-0.0, None, None)]
+    found = Zone._zero_along(pol, t, -rate * (cross - t) * (1 + 1e-15), fallen, end, None, size)
+    assert found is not None and found[0] == cross
+
+
+def test_in_exact_arithmetic_a_jump_of_r_to_0_that_stays_there_is_no_zero():
+    """The exact rule the float one follows: r brought to 0 by a jump has a zero only if it then falls."""
+    pol = tfe.ThickFlow(F(3, 20), F(3, 2), F(1, 1000)).policy
+    t, cross, rate = F(0), F(3, 100), F(-1, 500)
+    r = F(6167, 10000)
+    jump = -(r + rate * cross)
+    assert Zone._zero_along(pol, t, r, [(rate, cross, jump), (F(0), None, None)], F(3), None, 0) is None
+    assert Zone._zero_along(pol, t, r, [(rate, cross, jump), (F(-1), None, None)], F(3), None, 0)[0] == cross
 
 
 def test_a_zero_within_the_grown_rounding_of_r_before_the_front_is_the_fronts():

@@ -335,6 +335,8 @@ class Zone:
         size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment;
         and r that falls to within that rounding of 0 at a crossing, and does not rise after it,
         reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or falls).
+        That is r falling at its rate, not a jump of r at the crossing that takes it to 0: in exact
+        arithmetic r brought to 0 by a jump and then staying there has no zero.
         """
         tc = t
         grazed = None                 # float: the doubt of a zero r fell to within rounding at tc
@@ -356,12 +358,13 @@ class Zone:
                 return None if bound is not None and hit > bound else (hit, None, doubt)
             if not crossing or (bound is not None and stop > bound):
                 return None
-            r += rate * (stop - tc) + jump
+            r += rate * (stop - tc)
             tc = stop
-            if pol.negative(r, "r", r):
-                return None if bound is not None and tc > bound else (tc, "step", 0)
             if rate < 0 and not pol.exact and pol.cancelled(r, magnitude):
                 grazed = pol.doubt(magnitude, rate, tc)   # r fell to within its rounding of 0
+            r += jump
+            if pol.negative(r, "r", r):
+                return None if bound is not None and tc > bound else (tc, "step", 0)
         return None
 
     def can_fire(self, state, kind) -> bool:
