@@ -25,6 +25,14 @@ REPRODUCERS = {
     # wall). In floats that read as r falling to 0 at the crossing: a detachment exact runs do
     # not have, and 1.3 time units later the float run was refused
     716723207: "a jump of r to 0 at a crossing",
+    # a zone detached at the front of a closed cell, where r = 0 all along: the tail found the
+    # stretch below it empty in exact arithmetic, but in floats its offsets were 3e-18 and 3e-17
+    # instead of 0, and it read a rising r and a regime-B speed of 0
+    716725154: "offsets within rounding of the repose slopes",
+    # the same offsets gave a new downhill break at the wall a rate of -6e-17 where r was -1e-14,
+    # both 0 in exact arithmetic: a detachment at the wall; later a break whose r a jump brought
+    # to -1e-14 fell by 5e-15 before meeting the closed wall: a detachment 0.013 from it
+    716727050: "r within rounding of 0 until the edge",
     # r on a downhill break falls to 0 exactly at its crossing of an uphill break, and stays
     # there (a closed cell draining at its foot); in floats the zero came one rounding past the
     # crossing and was lost, and the float run later detached at another place
@@ -91,6 +99,30 @@ def test_a_jump_of_r_to_0_at_a_crossing_is_no_zero():
     assert Zone._zero_along(pol, t, 0.6167031942479929, jumped, end, None, size) is None
     fallen = [(rate, cross, 0.0), (-0.0, None, None)]
     found = Zone._zero_along(pol, t, -rate * (cross - t) * (1 + 1e-15), fallen, end, None, size)
+    assert found is not None and found[0] == cross
+
+
+def test_an_offset_within_rounding_of_0_is_the_repose_slope():
+    """Float mode reads an offset of a few hundred ulps of theta_f as 0: seed 716727050's 1.2e-16
+    and 3.1e-16 at theta_f = 1/10. A genuine offset of a long run (1e-8 of theta_f after 10^7
+    periods) is kept (control); exact mode keeps every offset, however small."""
+    pol = FloatPolicy(slope=0.1, speed=0.65).for_run(length=39.0, time=260.0, height=3.0)
+    assert pol.repose_offset(1.214393169357564e-16) == 0 and pol.repose_offset(-3.1138286393783687e-16) == 0
+    assert pol.repose_offset(1e-9) == 1e-9 and pol.repose_offset(-1e-9) == -1e-9
+    assert tfe.ThickFlow(F(3, 20), F(1, 2), F(1, 10)).policy.repose_offset(F(1, 10**30)) == F(1, 10**30)
+
+
+def test_r_within_rounding_of_0_until_the_edge_is_the_edges():
+    """Seed 716727050's break: a jump brings r to -1e-14 at a crossing, then it falls at -5.5e-14
+    (both 0 in exact arithmetic) for 0.085 until it meets the closed wall: r stays within its
+    rounding (7e-11) of 0, so no detachment. Falling at -1e-8, it would leave that rounding 0.085
+    before the wall: a detachment at the crossing (control)."""
+    pol = FloatPolicy(slope=0.1, speed=0.65).for_run(length=39.0, time=260.0, height=3.0)
+    t, cross, end, size = 1745.8872222222226, 1745.912606837607, 1745.997222222222, 68.14612179487177
+    r, jump = 1.1416064064250548, -1.1416064064250646
+    assert Zone._zero_along(pol, t, r, [(-0.0, cross, jump), (-5.490639993947882e-14, None, None)],
+                            end, None, size) is None
+    found = Zone._zero_along(pol, t, r, [(-0.0, cross, jump), (-1e-8, None, None)], end, None, size)
     assert found is not None and found[0] == cross
 
 

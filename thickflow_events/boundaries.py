@@ -123,11 +123,13 @@ def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     tail), so that r = 0 all along it (docs/model.md §3.3): r_x, with these offsets, is 0. Grains roll
     there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail).
 
-    In float mode r_x is 0 when it is so but for the rounding of its terms; and a computed r_x that
-    does not rise counts as 0 when r along the segment stays within the rounding of r at height h
-    (beyond that, the edge's law refuses the state)."""
+    In float mode an offset within its rounding of 0 is 0 (``repose_offset``), and r_x is 0 when it
+    is so but for the rounding of its terms; and a computed r_x that does not rise counts as 0 when
+    r along the segment stays within the rounding of r at height h (beyond that, the edge's law
+    refuses the state)."""
     m = state.model
     pol = state.policy
+    D, E = pol.repose_offset(D), pol.repose_offset(E)
     r_x = laws.rolling_slope(m, D, E)
     if pol.cancelled(r_x, laws.rolling_slope_magnitude(m, D, E)):
         return True

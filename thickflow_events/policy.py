@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING", "OFFSET_RELATIVE", "CHECK_ALLOWANCE"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING", "REPOSE_ROUNDING", "OFFSET_RELATIVE", "CHECK_ALLOWANCE"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -43,6 +43,12 @@ THRESHOLD_ROUNDING = 1e-12
 #: The rounding of an offset from the repose slope that was computed from a slope: a few ulps of
 #: theta_f. Two emissions closer than this (and than OFFSET_RELATIVE of themselves) are one.
 OFFSET_ROUNDING = 1e-15
+
+#: The rounding of an offset that exact arithmetic would make 0 (the repose slope itself), after
+#: the events that carried it: a few hundred ulps of theta_f. An offset within it gives no rate
+#: of r in the detachment certificate and no r_x at an empty edge; a genuine offset of a long run
+#: decays like theta_f / m, which stays far above it.
+REPOSE_ROUNDING = 1e-13
 
 #: The relative rounding of an offset that a law recomputed along another path (a front's deficit
 #: after a downhill arrival left its speed unchanged but for rounding): a few thousand ulps.
@@ -109,6 +115,10 @@ class ExactPolicy:
     def same_offset(self, a, b) -> bool:
         """``a == b``."""
         return a == b
+
+    def repose_offset(self, value):
+        """``value``."""
+        return value
 
     def positive(self, value, what: str, scale=0) -> bool:
         """``value > 0``."""
@@ -197,6 +207,11 @@ class FloatPolicy:
         """True when two offsets from the repose slope (deficits or excesses) differ by a few ulps of
         themselves only: the same emission. Late in a run they are tiny, and so is their rounding."""
         return abs(a - b) <= OFFSET_RELATIVE * max(abs(a), abs(b)) + OFFSET_ROUNDING * self.scales["slope"]
+
+    def repose_offset(self, value):
+        """An offset as the laws read it: 0 when it is 0 but for its rounding (``REPOSE_ROUNDING``
+        of the slope scale: the repose slope itself, not a tiny offset from it), else ``value``."""
+        return 0.0 if abs(value) <= REPOSE_ROUNDING * self.scales["slope"] else value
 
     def positive(self, value, what: str, scale=0.0) -> bool:
         """True when value is above rounding (of a quantity of size ``scale``)."""

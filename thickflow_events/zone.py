@@ -218,7 +218,7 @@ class Zone:
                     if low is None or reach < low:
                         low = reach
                 if low is False or (low is not None and low < t):
-                    table = tables[side] or self._rates_ahead(m, side, tables)
+                    table = tables[side] or self._rates_ahead(m, pol, side, tables)
                     r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
                     low = self._bound(pol, t, r + table[3][k], table[2][k], magnitude)
                 new[q] = low
@@ -235,7 +235,7 @@ class Zone:
             if bound is not None and low > bound:
                 break
             side = 0 if fam is down else 1
-            rate, jump = (tables[side] or self._rates_ahead(m, side, tables))[:2]
+            rate, jump = (tables[side] or self._rates_ahead(m, pol, side, tables))[:2]
             n = order - nd * side
             r, magnitude, n0 = fresh.get(order) or self._r_now(m, pol, side, n, q, (dx, ux)[side][n], t)
             if side == 0:
@@ -256,10 +256,12 @@ class Zone:
         x = fam.x_of(q, hit)
         return hit, (x if how is None else ("step", x)), doubt
 
-    def _rates_ahead(self, m, side, tables):
+    def _rates_ahead(self, m, pol, side, tables):
         """The rates of r along the breaks of one family (side 0: downhill, 1: uphill), by the
         segment of the other family a break is in: ``(rates, jumps, fall, drop)``, where ``fall``
         is the lowest rate ahead and ``drop`` the sum of the drops of r ahead. Stored in ``tables``.
+        The rates are read off the offsets as the policy reads them: in float mode an offset within
+        its rounding of 0 gives no rate at all (r stays as it is along the repose slopes).
 
         Ahead of a downhill break in uphill segment i lie segments i..0 and the uphill breaks
         i-1..0; ahead of an uphill break in downhill segment j, segments j..nd and breaks j..nd-1.
@@ -268,7 +270,8 @@ class Zone:
         if side == 0:
             up = self.up
             nu = len(up.breaks)
-            rate = [laws.rolling_rate_on_downhill(m, up.offset(n)) for n in range(nu + 1)]
+            ro = pol.repose_offset
+            rate = [laws.rolling_rate_on_downhill(m, ro(up.offset(n))) for n in range(nu + 1)]
             jump = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
             fall, drop = [rate[0]], [zero]
             for n in range(1, nu + 1):
@@ -277,7 +280,8 @@ class Zone:
         else:
             down = self.down
             nd = len(down.breaks)
-            rate = [laws.rolling_rate_on_uphill(m, down.offset(n)) for n in range(nd + 1)]
+            ro = pol.repose_offset
+            rate = [laws.rolling_rate_on_uphill(m, ro(down.offset(n))) for n in range(nd + 1)]
             jump = [down.jump(n) for n in range(nd)]
             fall, drop = [rate[nd]], [zero]
             for n in range(nd - 1, -1, -1):
@@ -336,7 +340,9 @@ class Zone:
         and r that falls to within that rounding of 0 at a crossing, and does not rise after it,
         reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or falls).
         That is r falling at its rate, not a jump of r at the crossing that takes it to 0: in exact
-        arithmetic r brought to 0 by a jump and then staying there has no zero.
+        arithmetic r brought to 0 by a jump and then staying there has no zero. Past its last
+        crossing, r that stays within that rounding of 0 until the break meets an edge has no zero
+        either: it is the edge's.
         """
         tc = t
         grazed = None                 # float: the doubt of a zero r fell to within rounding at tc
@@ -355,6 +361,9 @@ class Zone:
             doubt = pol.doubt(magnitude, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
                     end is None or hit < end - pol.slack("t", end) - doubt):
+                if (not crossing and end is not None and not pol.exact
+                        and pol.cancelled(r + rate * (end - tc), magnitude)):
+                    return None           # r stays within its rounding of 0 until the edge meets it
                 return None if bound is not None and hit > bound else (hit, None, doubt)
             if not crossing or (bound is not None and stop > bound):
                 return None
