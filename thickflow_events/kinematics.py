@@ -13,7 +13,7 @@ Fraction(8, 1)
 
 from __future__ import annotations
 
-__all__ = ["position", "coordinate", "anchored", "meeting_time", "crossing_time", "decay_time"]
+__all__ = ["position", "coordinate", "anchored", "meeting_time", "decay_time"]
 
 
 def position(q, speed, t):
@@ -42,12 +42,6 @@ def meeting_time(xa, sa, xb, sb, t, slack=0):
         return None
     when = t + (xb - xa) / ds
     return when if when >= t - slack else None
-
-
-def crossing_time(qa, sa, qb, sb):
-    """When the characteristic of coordinate qa and speed sa meets the one of qb and sb: their
-    ``x = q + s t`` are equal (the speeds differ)."""
-    return (qb - qa) / (sa - sb)
 
 
 def decay_time(t, value, rate):

@@ -23,7 +23,7 @@ from __future__ import annotations
 from . import laws
 from .boundaries import Front, Tail, land_on_ground
 from .events import EventKind, Fired, Regime
-from .kinematics import crossing_time, decay_time
+from .kinematics import decay_time, meeting_time
 
 __all__ = ["Zone"]
 
@@ -188,6 +188,7 @@ class Zone:
         if up_rebuilt or down_rebuilt:
             kept_d, kept_u = {}, {}
         nd = len(down.breaks)
+        zero = m.zero
         tables = [None, None]              # the rates ahead along each family, built when needed
         candidates = []                    # (bound, order, end, family, q)
         fresh = {}                         # order -> (r, magnitude, segment) computed now
@@ -212,11 +213,15 @@ class Zone:
                 # changed since (``changed``), and no later; one in the past is recomputed
                 low = kept.get(q, False)
                 if low is not False and changed is not None:
-                    reach = crossing_time(q, speed, changed, other.speed)
-                    if slack is not None:
-                        reach -= slack("t", reach)
-                    if low is None or reach < low:
-                        low = reach
+                    # a coordinate is the characteristic's place at t = 0
+                    reach = meeting_time(q, speed, changed, other.speed, zero)
+                    if reach is None:
+                        low = False                   # it met that part before t = 0: recompute
+                    else:
+                        if slack is not None:
+                            reach -= slack("t", reach)
+                        if low is None or reach < low:
+                            low = reach
                 if low is False or (low is not None and low < t):
                     table = tables[side] or self._rates_ahead(m, pol, side, tables)
                     r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
