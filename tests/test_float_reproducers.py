@@ -49,6 +49,25 @@ REPRODUCERS = {
     # a front met a stretch of ground 1e-7 wide between two heights of 10: its slope, read off
     # them, lay 6e-6 of itself above theta_f (their rounding), and the regime-B law refused it
     900006228: "the slope of a narrow stretch, within its rounding of theta_f",
+    # a regime-A front reaches a static break as its r- reaches 0: one instant in exact
+    # arithmetic. In floats the zero, known only to 2.5e-8, came 7.5e-11 early; the front was
+    # put on the break, 1.5e-11 away, and read r- there across a slope of r of 108: -1.6e-9
+    716822665: "r- reaches 0 as a front reaches a break",
+    1802000244: "r- reaches 0 as a front reaches a break (a critical pile, an open edge)",
+    716724413: "r- reaches 0 as a front reaches a break (theta_f = 1/300)",
+    # a regime-B front moving at -5.5e-8 had just left a static break, 5.9e-11 behind it; within
+    # the rounding of lengths (6e-11), it was put back on it, though a point that slow is known to
+    # 1e-12: the breaks it emitted lay 6e-11 off, a break's r read 1.6e-9 low, and the float run
+    # detached where the exact run does not
+    716722792: "a slow front put back on the break it left",
+    # a front 7.8e-12 from the start of the trail of the tail below it, where r_x = 5333: put on
+    # it, the front read r- = -4.2e-8, 20 times r's rounding
+    716823014: "a front put on a break across a steep r",
+    # a regime-A front reached a static break 2.4e-10 before its r- reached 0, two events in
+    # exact arithmetic, taken as one at the later time in floats (within the rounding of time,
+    # 1e-8, but r- fell by 1e-8 in it); and a slope read off heights 1.8e-5 apart came 2e-9 off
+    # the one the front had read there (their rounding allows 8.5e-7): a new slope, read at once
+    3000000112: "a break just before r- reaches 0; a slope within the rounding of its reading",
 }
 
 
@@ -175,20 +194,86 @@ def test_the_ground_gives_the_width_of_the_piece_it_reads_a_slope_off():
     assert g.piece_left(-3.0) == (0.0, None) and g.piece_left(1.0) == (0.0, None)
 
 
+def _kind_for_kind(seed, n):
+    """The first n events of a seed's scenario, exact and as floats: the float events must follow
+    the exact ones kind for kind, each within 1e-9 of its time. Returns both lists."""
+    scen = fuzzgen.scenario(seed, tfe)
+    runs = []
+    for s in (scen, fuzzgen.floated(scen)):
+        sim = tfe.Simulation(tfe.ThickFlow(*s["model"]), **s["kwargs"])
+        runs.append(sim.run_events(n))
+    exact, approx = runs
+    assert len(exact) == n
+    assert [e.kind for e in approx] == [e.kind for e in exact]
+    assert all(abs(f.time - float(e.time)) <= 1e-9 * float(e.time) for e, f in zip(exact, approx))
+    return exact, approx
+
+
 def test_a_regime_changes_at_the_event_that_brings_r_to_within_its_rounding_of_0():
     """Seed 900006437 (a critical pile in a closed cell): a downhill break arriving at a front's
     step brings r- to 0 there, and the front turns to regime B at that instant. In floats r- was
     left within its rounding of 0, and the front turned 3.9e-8 later, after emitting one more
     uphill segment, 3e-9 wide: the float run then had a break the exact run has not, and refused
     the state 250 events on. The float events must follow the exact ones, kind for kind."""
-    scen = fuzzgen.scenario(900006437, tfe)
-    runs = []
-    for s in (scen, fuzzgen.floated(scen)):
-        sim = tfe.Simulation(tfe.ThickFlow(*s["model"]), **s["kwargs"])
-        runs.append(sim.run_events(60))
-    exact, approx = runs
-    assert [e.kind for e in approx] == [e.kind for e in exact]
-    assert all(abs(f.time - float(e.time)) <= 1e-9 * float(e.time) for e, f in zip(exact, approx))
+    _kind_for_kind(900006437, 60)
+
+
+def test_a_front_reaching_a_break_as_its_r_reaches_0_is_one_event_at_the_break():
+    """Seed 1802000244: at event 29 a regime-A front reaches a static break as its r- reaches 0,
+    one event (front_A_to_B) in exact arithmetic. The float zero time is known only to its doubt,
+    the break's to rounding: they are one event, at the break, and the float run follows the exact
+    one kind for kind to its end (it read the break as a separate event once)."""
+    exact, approx = _kind_for_kind(1802000244, 179)
+    assert exact[28].kind is tfe.EventKind.FRONT_A_TO_B
+    assert abs(approx[28].x - float(exact[28].x)) <= 1e-14 * abs(approx[28].x)
+
+
+def test_a_slow_front_is_not_put_back_on_the_break_it_has_left():
+    """Seed 716722792: a regime-B front moving at -5.5e-8 was put back on the static break it
+    had left 5.9e-11 behind, and the float run detached at event 79 where the exact run does not.
+    Now it follows the exact run kind for kind through 100 events."""
+    _kind_for_kind(716722792, 100)
+
+
+def test_a_slope_within_the_rounding_of_its_reading_is_no_new_slope():
+    """Seed 3000000112: at event 143 a front read, where it stood, a slope 2e-9 off the one it
+    had read there, over a stretch 1.8e-5 wide whose heights allow 8.5e-7: a new slope in floats,
+    none in exact arithmetic. Now the float run follows the exact one through 160 events."""
+    _kind_for_kind(3000000112, 160)
+
+
+def test_the_place_of_a_point_is_known_to_its_own_rounding():
+    """``FloatPolicy.place_rounding``: seed 716722792's front, moving at -5.5e-8, is known to
+    1e-12 of the length scale, not to the rounding of lengths (2e-10 here), which a front moving
+    at -1.2 gets (control). Where r has a slope of 5333 the place is known only to r's rounding
+    over it. Exact mode: 0."""
+    pol = FloatPolicy(slope=2.0, speed=5.2).for_run(length=1.95, time=1.625, height=3.0)
+    x, t = -0.18390070056727112, 0.43255058385542355
+    slow = pol.place_rounding(x, -5.5e-8, t)
+    assert slow < 3e-12 < 5.9e-11
+    assert pol.place_rounding(x, -1.2, t) == pol.slack("x", x) > 5.9e-11
+    assert pol.place_rounding(x, -1.2, t, 5333.0, 2.2e-9) == 2.2e-9 / 5333.0
+    assert pol.place_rounding(x, -1.2, t, -5333.0, 2.2e-9) == 2.2e-9 / 5333.0
+    assert pol.place_rounding(x, -1.2, t, 1e-3, 2.2e-9) == pol.slack("x", x)
+    exact = tfe.ThickFlow(F(3, 10), F(1), F(1, 2)).policy
+    assert exact.place_rounding(F(-1, 5), F(-1), F(1), F(5333), F(1, 10**9)) == 0
+
+
+def test_the_slope_ahead_of_a_front_comes_with_the_rounding_of_its_reading():
+    """``RunState.static_ahead`` gives the slope ahead and its rounding: over a stretch 1e-5 wide
+    between heights near 0.9, 2e-12 * 0.9 / 1e-5; over the stretch 2 wide below it, 100 000
+    times less (control); exact mode: 0."""
+    pile = [(-2.0, 0.0), (-1e-5, 0.9), (0.0, 0.9 + 4e-6)]
+    state = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, pile=pile).state
+    pol = state.policy
+    h, slope, nxt, rounding = state.static_ahead(None, -0.5e-5)
+    assert nxt == -1e-5 and abs(slope - 0.4) < 1e-6
+    assert rounding == pol.slope_rounding(h, 1e-5) and 1e-7 < rounding < 1e-6
+    wide = state.static_ahead(None, -1.0)[3]
+    assert wide == pol.slope_rounding(state.static_ahead(None, -1.0)[0], 2.0 - 1e-5) < rounding / 1e4
+    epile = [(F(-2), F(0)), (F(-1, 10**5), F(9, 10)), (F(0), F(9, 10) + F(4, 10**6))]
+    exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1), pile=epile).state
+    assert exact.static_ahead(None, F(-1, 2 * 10**5)) == (F(9, 10) + F(2, 10**6), F(2, 5), F(-1, 10**5), 0)
 
 
 def test_r_within_its_rounding_of_0_has_reached_it():

@@ -405,7 +405,7 @@ class Front(Boundary):
                 self.anchor(x, t, z.upper.speed)        # nothing rolls: the zone freezes now
                 self.trail = (x, h, z.up.slope(0))
                 return None, touched
-        g_val, g_slope, _ = state.static_ahead(below, x)
+        g_val, g_slope, _, _ = state.static_ahead(below, x)
         self.regime = laws.front_regime_on_ground(m, self.regime, g_slope)
         s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
@@ -441,7 +441,7 @@ class Front(Boundary):
     def cliff_top(self, state, t, x):
         """The top of the cliff whose foot the front stands at (at x), or None: the static ground
         ahead, when it stands above the zone's surface."""
-        g_val, _, _ = state.static_ahead(state.below(self.zone), x)
+        g_val, _, _, _ = state.static_ahead(state.below(self.zone), x)
         return g_val if _is_cliff(state, t, g_val, self.zone.h_at(state.model, x, t, 0)) else None
 
     def law_trail_slope(self, state, t):
@@ -462,13 +462,18 @@ class Front(Boundary):
         return laws.front_speed(state.model, self.regime, z.up.offset(0), z.down.offset(0), ahead)
 
     def _snap_to_break(self, state, t):
-        """Float mode: put a front that is within rounding of a static break exactly on it."""
+        """Float mode: put a front that is within the rounding of its place (``place_rounding``:
+        a slow front is known to far less than a length's rounding, and a front where r is steep
+        no better than r itself) of a static break exactly on it."""
         x = self.x(t)
         marks = state.ground.breaks_around(x)
         below = state.below(self.zone)
         if below is not None and below.upper.trail is not None:
             marks.append(below.upper.trail[0])
-        snapped = state.snap(x, marks)
+        z, m = self.zone, state.model
+        r_x = laws.rolling_slope(m, z.up.offset(0), z.down.offset(0))
+        within = state.policy.place_rounding(x, self.speed, t, r_x, state.r_slack(z.h_at(m, x, t, 0), t))
+        snapped = state.snap(x, marks, within)
         if snapped != x:
             self.x0, self.t0 = snapped, t
 
@@ -484,7 +489,7 @@ class Front(Boundary):
         if far is not None and self.speed < 0:
             when = meeting_time(x, self.speed, far.at, m.zero, t, pol.slack("t", t))
             best = None if when is None else (when, far.arrival_kind)
-        g_val, g_slope, nxt = state.static_ahead(below, x)
+        g_val, g_slope, nxt, g_rounding = state.static_ahead(below, x)
         doubt = 0
         if self.regime is Regime.A:
             rate = laws.front_regime_A_rate(m, g_slope)
@@ -504,7 +509,8 @@ class Front(Boundary):
                 if when is not None:
                     best = _earlier(best, (when, K.UPHILL_AT_FRONT), pol)
         if self.regime is not Regime.RETREAT:
-            if ((self.ahead is not None and not pol.same(g_slope, self.ahead, "slope"))
+            if ((self.ahead is not None and not pol.same(g_slope, self.ahead, "slope")
+                    and not abs(g_slope - self.ahead) <= g_rounding)
                     or _is_cliff(state, t, g_val, z.h_at(m, x, t, 0))):
                 # it sits on a break it has not yet read: a new slope, or a cliff (the same slope
                 # on both sides, but the ground ahead stands above the zone)
@@ -512,7 +518,18 @@ class Front(Boundary):
             elif nxt is not None and self.speed < 0:
                 when = meeting_time(x, self.speed, nxt, m.zero, t, pol.slack("t", t))
                 if when is not None:
-                    best = _earlier(best, (when, K.FRONT_AT_STATIC_BREAK), pol)
+                    if best is not None and best[1] is K.FRONT_A_TO_B:
+                        # r- reaches 0 (in float a time known only to its doubt) as the front
+                        # reaches the break (a time known to rounding): one event, at the break,
+                        # where the front reads r- and the ground at the same place. Otherwise the
+                        # earlier of the two, by their times alone: r- changes fast enough between
+                        # them to tell them apart
+                        if abs(when - best[0]) <= doubt:
+                            best = (when, K.FRONT_A_TO_B)
+                        elif when < best[0]:
+                            best = (when, K.FRONT_AT_STATIC_BREAK)
+                    else:
+                        best = _earlier(best, (when, K.FRONT_AT_STATIC_BREAK), pol)
         self.doubt = doubt if best is not None and best[1] is K.FRONT_A_TO_B else 0
         return best
 
@@ -1128,7 +1145,7 @@ class InflowSchedule:
         f = state.inflow
         at = t if at is None else at
         below = state.zones[-1] if state.zones else None
-        g_val, g_slope, _ = state.static_ahead(below, x)
+        g_val, g_slope, _, _ = state.static_ahead(below, x)
         if f.right(at) > 0:
             regime, s = Regime.A, laws.front_regime_A_speed(m)
         else:

@@ -57,7 +57,7 @@ class FastPath:
         times = state.inflow.breakpoints
         if times and times[-1] > t:
             return False
-        _, slope, nxt = state.static_ahead(None, f.x(t))
+        _, slope, nxt, _ = state.static_ahead(None, f.x(t))
         if nxt is not None or slope != f.ahead:
             return False
         live = sim.scheduled()

@@ -104,6 +104,10 @@ class ExactPolicy:
         """The rounding of the time at which r decays to 0 at ``rate``: none."""
         return 0
 
+    def place_rounding(self, x, speed, t, r_slope=0, r_rounding=0):
+        """The rounding of the place of a point moving at ``speed`` (0 in exact mode)."""
+        return 0
+
     def same(self, a, b, what: str) -> bool:
         """``a == b``."""
         return a == b
@@ -194,6 +198,21 @@ class FloatPolicy:
         to ``R_ROUNDING * magnitude``; over the rate that is the rounding of the time, never more
         than ``DOUBT_LIMIT`` of the time itself."""
         return min(R_ROUNDING * magnitude / -rate, DOUBT_LIMIT * max(abs(when), self.scales["t"]))
+
+    def place_rounding(self, x, speed, t, r_slope=0.0, r_rounding=0.0) -> float:
+        """The rounding of the place x of a point moving at ``speed``, seen at time t: ``R_ROUNDING``
+        of the larger of |x| and the length scale, plus the distance it moves in the rounding of
+        t; never more than ``slack('x', x)``. A slow point is known where it is to far less than
+        the rounding of lengths, which a point that moves at the speed scale needs.
+
+        Where r has the slope ``r_slope`` beside the point, its place is known no better than the
+        distance over which r changes by its own rounding ``r_rounding``: a point put elsewhere
+        within its rounding must not read an r beyond r's."""
+        own = R_ROUNDING * max(abs(x), self.scales["x"]) + abs(speed) * self.slack("t", t)
+        limit = self.slack("x", x)
+        if r_slope and abs(r_slope) * limit > r_rounding:
+            limit = r_rounding / abs(r_slope)
+        return own if own < limit else limit
 
     def same(self, a, b, what: str) -> bool:
         """True when a and b differ by no more than rounding."""

@@ -143,13 +143,14 @@ class RunState:
     # --- the ground ----------------------------------------------------------------------------
 
     def static_ahead(self, below, x):
-        """Static height, slope and next break ahead of a front at x, whose zone has ``below`` under it.
+        """Static height, slope and next break ahead of a front at x, whose zone has ``below`` under
+        it, and the rounding of that slope (``policy.slope_rounding``: 0 for a slope a law gave).
 
         A tail below lays ground that is not yet written to the profile: its trail counts first.
         """
         tail = below.upper if below is not None else None
         if tail is not None and tail.trail is not None and x <= tail.trail[0]:
-            return tail.trail_height(x), laws.static_slope(self.model, tail.trail[2]), None
+            return tail.trail_height(x), laws.static_slope(self.model, tail.trail[2]), None, 0
         g = self.ground
         nxt = g.break_below(x)
         if nxt is not None and self.far is not None and nxt <= self.far.at:
@@ -158,7 +159,8 @@ class RunState:
             nxt = tail.trail[0]
         h = g.value_left(x)
         slope, width = g.piece_left(x)
-        return h, laws.static_slope(self.model, slope, self.policy.slope_rounding(h, width)), nxt
+        rounding = self.policy.slope_rounding(h, width)
+        return h, laws.static_slope(self.model, slope, rounding), nxt, rounding
 
     def clip_trail(self, tail, low) -> None:
         """The front above rolled down to ``low`` over the tail's pending trail: the trail starts there now."""
@@ -185,10 +187,11 @@ class RunState:
         elif x > tx:
             self.ground.assign(tx, x, th, h)
 
-    def snap(self, x, marks=None):
+    def snap(self, x, marks=None, within=None):
         """Float mode: a place within rounding of one of ``marks`` is put exactly on it, so that no
         sliver of zero width is ever laid; by default the marks are the wall, the far boundary and
-        the static breaks around x. Exact mode: x itself."""
+        the static breaks around x. The rounding is ``within`` when given (the rounding of a
+        moving point's place, ``policy.place_rounding``), else that of lengths. Exact mode: x itself."""
         pol = self.policy
         if pol.exact:
             return x
@@ -196,7 +199,7 @@ class RunState:
             marks = [self.model.zero] + self.ground.breaks_around(x) + (
                 [self.far.at] if self.far is not None else [])
         for mark in marks:
-            if pol.same(mark, x, "x"):
+            if (pol.same(mark, x, "x") if within is None else abs(mark - x) <= within):
                 return mark
         return x
 
