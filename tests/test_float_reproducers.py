@@ -68,6 +68,11 @@ REPRODUCERS = {
     # 1e-8, but r- fell by 1e-8 in it); and a slope read off heights 1.8e-5 apart came 2e-9 off
     # the one the front had read there (their rounding allows 8.5e-7): a new slope, read at once
     3000000112: "a break just before r- reaches 0; a slope within the rounding of its reading",
+    # a front reached the start of the trail of the tail below it, 4.6e-12 below a static break
+    # (one place in exact arithmetic); put on the first mark within rounding, the break it had
+    # left, it met the trail's start again and again at one instant
+    716825702: "a front put on the nearest of two marks within rounding",
+    716725038: "a front put on the nearest of two marks within rounding (1,700 events for 400)",
 }
 
 
@@ -288,3 +293,20 @@ def test_r_within_its_rounding_of_0_has_reached_it():
     assert state.r_zero(10.0, 5.0, 1e-9, 1e-6) == (None, 0)
     exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1)).state
     assert exact.r_zero(F(10), F(5), F(1, 10**14), F(-1, 10**6)) == (F(5) + F(1, 10**8), 0)
+
+
+def test_a_place_is_put_on_the_nearest_mark_within_rounding():
+    """``RunState.snap``: seed 716825702's front at -1310.8592948718288, the start of a trail,
+    4.6e-12 below a static break at -1310.8592948718242: both within the rounding of lengths
+    (1.3e-7 here). It goes on the trail's start, whichever mark comes first; a mark beyond the
+    rounding is not taken (control), and exact mode leaves the place as it is."""
+    sim = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0)
+    state = sim.state
+    x, brk = -1310.8592948718288, -1310.8592948718242
+    assert state.snap(x, [brk, x]) == x and state.snap(x, [x, brk]) == x
+    assert state.snap(x + 1e-13, [brk, x]) == x
+    assert state.snap(x, [brk]) == brk
+    assert state.snap(x, [brk], within=1e-12) == x
+    assert state.snap(x, [x - 1.0]) == x
+    exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1)).state
+    assert exact.snap(F(-1) + F(1, 10**15), [F(-1)]) == F(-1) + F(1, 10**15)

@@ -188,9 +188,9 @@ class RunState:
             self.ground.assign(tx, x, th, h)
 
     def snap(self, x, marks=None, within=None):
-        """Float mode: a place within rounding of one of ``marks`` is put exactly on it, so that no
-        sliver of zero width is ever laid; by default the marks are the wall, the far boundary and
-        the static breaks around x. The rounding is ``within`` when given (the rounding of a
+        """Float mode: a place within rounding of one of ``marks`` is put exactly on the nearest,
+        so that no sliver of zero width is ever laid; by default the marks are the wall, the far
+        boundary and the static breaks around x. The rounding is ``within`` when given (the rounding of a
         moving point's place, ``policy.place_rounding``), else that of lengths. Exact mode: x itself."""
         pol = self.policy
         if pol.exact:
@@ -198,10 +198,12 @@ class RunState:
         if marks is None:
             marks = [self.model.zero] + self.ground.breaks_around(x) + (
                 [self.far.at] if self.far is not None else [])
+        best, gap = x, None
         for mark in marks:
-            if (pol.same(mark, x, "x") if within is None else abs(mark - x) <= within):
-                return mark
-        return x
+            d = abs(mark - x)
+            if (pol.same(mark, x, "x") if within is None else d <= within) and (gap is None or d < gap):
+                best, gap = mark, d                 # the nearest mark within rounding
+        return best
 
     def r_zero(self, h, t, r, rate):
         """``(when, doubt)``: when r (near height h, at time t) falling at ``rate`` reaches 0, and the
