@@ -73,6 +73,10 @@ REPRODUCERS = {
     # left, it met the trail's start again and again at one instant
     716825702: "a front put on the nearest of two marks within rounding",
     716725038: "a front put on the nearest of two marks within rounding (1,700 events for 400)",
+    # an uphill break just emitted by a closed wall, where r = 0, carried r = 1e-14 "falling" at
+    # -4e-15 (both 0 in exact arithmetic) to a crossing: taken for r falling to 0 there, a
+    # detachment whose new tail would have climbed (refused as an uphill avalanche)
+    1805000188: "r within its rounding of 0 all along has not fallen to 0",
 }
 
 
@@ -310,3 +314,22 @@ def test_a_place_is_put_on_the_nearest_mark_within_rounding():
     assert state.snap(x, [x - 1.0]) == x
     exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1)).state
     assert exact.snap(F(-1) + F(1, 10**15), [F(-1)]) == F(-1) + F(1, 10**15)
+
+
+def test_r_within_its_rounding_of_0_all_along_has_not_fallen_to_0_at_a_crossing():
+    """Seed 1805000188's break, just emitted by a closed wall: r = 1.07e-14 among terms of size
+    20 (its rounding: 2e-11) "falls" at -3.8e-15 to a crossing, where a jump takes it to 0.106.
+    It was 0 all along, and reaches no zero. The same crossing reached by r falling from 1e-9 (50
+    times its rounding) to within it is a zero there (control)."""
+    pol = FloatPolicy(slope=0.1, speed=0.26).for_run(length=0.5, time=10.0, height=1.0)
+    t, cross, end = 3293.4434782608687, 3294.032538569424, 3295.182608695651
+    pieces = [(-3.7643499428696714e-15, cross, 0.10614422206010232),
+              (-0.0020058768072078997, 3294.7714678668012, -2.1316282072803006e-14),
+              (-0.0014986217410621154, 3294.931649411948, -1.7408297026122455e-13),
+              (2.3721114566184993, None, None)]
+    mag = 20.17602063291387
+    assert Zone._zero_along(pol, t, 1.0658141036401503e-14, iter(pieces), end, end, mag) is None
+    rate = -1e-9 / (cross - t)
+    falling = [(rate, cross, 0.0), (-0.0020058768072078997, 3294.7714678668012, 0.0)]
+    found = Zone._zero_along(pol, t, 1e-9 + 1e-14, iter(falling), end, end, mag)
+    assert found is not None and found[0] == cross

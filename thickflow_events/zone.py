@@ -342,8 +342,8 @@ class Zone:
         crossing drops r below 0 at once.
         In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
         size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment;
-        and r that falls to within that rounding of 0 at a crossing, and does not rise after it,
-        reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or falls).
+        and r that falls from above that rounding to within it at a crossing, and does not rise
+        after it, reached 0 there (r within its rounding of 0 all along has not fallen to 0) (in exact arithmetic it reaches 0 at the crossing, then stays or falls).
         That is r falling at its rate, not a jump of r at the crossing that takes it to 0: in exact
         arithmetic r brought to 0 by a jump and then staying there has no zero. Past its last
         crossing, r that stays within that rounding of 0 until the break meets an edge has no zero
@@ -372,9 +372,10 @@ class Zone:
                 return None if bound is not None and hit > bound else (hit, None, doubt)
             if not crossing or (bound is not None and stop > bound):
                 return None
+            fell = rate < 0 and not pol.exact and not pol.cancelled(r, magnitude)
             r += rate * (stop - tc)
             tc = stop
-            if rate < 0 and not pol.exact and pol.cancelled(r, magnitude):
+            if fell and pol.cancelled(r, magnitude):
                 grazed = pol.doubt(magnitude, rate, tc)   # r fell to within its rounding of 0
             r += jump
             if pol.negative(r, "r", r):
