@@ -77,6 +77,10 @@ REPRODUCERS = {
     # -4e-15 (both 0 in exact arithmetic) to a crossing: taken for r falling to 0 there, a
     # detachment whose new tail would have climbed (refused as an uphill avalanche)
     1805000188: "r within its rounding of 0 all along has not fallen to 0",
+    # a downhill break met a regime-B tail moving at -v - 2.45e-8, at the instant the tail met
+    # the front below it (the zone froze): the float meeting time came 1.1e-5 early, ten times
+    # the rounding of time, and the zone froze then; the run was refused 11 events on
+    716725741: "a meeting of two points moving almost together",
 }
 
 
@@ -333,3 +337,26 @@ def test_r_within_its_rounding_of_0_all_along_has_not_fallen_to_0_at_a_crossing(
     falling = [(rate, cross, 0.0), (-0.0020058768072078997, 3294.7714678668012, 0.0)]
     found = Zone._zero_along(pol, t, 1e-9 + 1e-14, iter(falling), end, end, mag)
     assert found is not None and found[0] == cross
+
+
+def test_the_meeting_of_two_points_moving_almost_together_is_known_to_their_gap_over_their_speeds():
+    """``FloatPolicy.meeting_doubt``: seed 716725741's regime-B tail at x = -1206 runs 2.45e-8
+    ahead of a downhill break: their meeting time is known to 1e-12 * 1206 / 2.45e-8 = 0.05,
+    capped at 1e-6 of the time (0.011 at t = 10874). Closing at 0.15 (the tail meeting the
+    front), the same gap gives 8e-12 (control). Exact mode: 0."""
+    pol = FloatPolicy(slope=0.01, speed=1.65).for_run(length=1206.0, time=60.0, height=10.0)
+    when = 10874.78721139697
+    assert pol.meeting_doubt(-1206.33, -2.45e-8, when) == pytest.approx(1e-6 * when)
+    assert pol.meeting_doubt(-1206.33, 2.45e-6, when) == pytest.approx(1e-12 * 1206.33 / 2.45e-6)
+    closing = pol.meeting_doubt(-1206.33, 0.15, when)
+    assert closing == pytest.approx(1e-12 * 1206.33 / 0.15) and closing < pol.slack("t", when)
+    assert pol.meeting_doubt(-1.0, 0.15, when) == pytest.approx(1e-12 * 1206.0 / 0.15)
+    exact = tfe.ThickFlow(F(3, 10), F(1), F(1, 2)).policy
+    assert exact.meeting_doubt(F(-1206), F(1, 10**8), F(10874)) == 0
+
+
+def test_a_downhill_break_meeting_a_tail_that_moves_almost_with_it_is_simultaneous_with_freezing():
+    """Seed 716725741: at event 32 the zone freezes (its tail meets its front) as a downhill
+    break meets the tail, one instant in exact arithmetic. The float runs follow the exact one
+    kind for kind through 140 events."""
+    _kind_for_kind(716725741, 140)

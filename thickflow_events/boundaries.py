@@ -679,11 +679,16 @@ class Tail(Boundary):
             when = _meet(self, t, z.up.highest, z.up, pol)
             if when is not None:
                 best = (when, K.UPHILL_AT_TAIL)
+        self.doubt = 0
         if self.regime is Regime.B and z.down.breaks:
             when = _meet(self, t, z.down.highest, z.down, pol)
             if when is not None:
                 best = _earlier(best, (when, K.DOWNHILL_AT_TAIL), pol)
-        self.doubt = 0
+                if best[1] is K.DOWNHILL_AT_TAIL:
+                    # a regime-B tail runs a little ahead of the downhill grains (-v): the time a
+                    # downhill break meets it is known only to the rounding of their gap over the
+                    # difference of their speeds
+                    self.doubt = pol.meeting_doubt(self.x(t), self.speed - z.down.speed, when)
         if self.regime is Regime.A:
             _, h, D, _, r_minus = z.edge_state(m, -1, t)
             rate = laws.tail_regime_A_rate(m, D)

@@ -108,6 +108,10 @@ class ExactPolicy:
         """The rounding of the place of a point moving at ``speed`` (0 in exact mode)."""
         return 0
 
+    def meeting_doubt(self, x, closing, when):
+        """The rounding of the time two points meet (0 in exact mode)."""
+        return 0
+
     def same(self, a, b, what: str) -> bool:
         """``a == b``."""
         return a == b
@@ -213,6 +217,15 @@ class FloatPolicy:
         if r_slope and abs(r_slope) * limit > r_rounding:
             limit = r_rounding / abs(r_slope)
         return own if own < limit else limit
+
+    def meeting_doubt(self, x, closing, when) -> float:
+        """The rounding of the time ``when`` at which two points near x, closing at speed
+        ``closing``, meet: their gap is known to ``R_ROUNDING`` of the larger of |x| and the length
+        scale, so the time to that over the closing speed, which is large when they move almost
+        together; never more than ``DOUBT_LIMIT`` of the time itself."""
+        gap = R_ROUNDING * max(abs(x), self.scales["x"])
+        limit = DOUBT_LIMIT * max(abs(when), self.scales["t"])
+        return gap / abs(closing) if abs(closing) * limit > gap else limit
 
     def same(self, a, b, what: str) -> bool:
         """True when a and b differ by no more than rounding."""
