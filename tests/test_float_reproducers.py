@@ -81,6 +81,10 @@ REPRODUCERS = {
     # the front below it (the zone froze): the float meeting time came 1.1e-5 early, ten times
     # the rounding of time, and the zone froze then; the run was refused 11 events on
     716725741: "a meeting of two points moving almost together",
+    # a zone detached from one whose lower part stood at repose with r = 0 (it froze at that
+    # instant in exact arithmetic); in floats the new tail read D = -2.5e-15 and r_x = -8.4e-18
+    # below it, a rise of r of 1.2e-14 over the stretch, and the regime-B law gave a speed of 0
+    3100000381: "r within rounding of 0 all along the stretch below a tail",
 }
 
 
@@ -360,3 +364,12 @@ def test_a_downhill_break_meeting_a_tail_that_moves_almost_with_it_is_simultaneo
     break meets the tail, one instant in exact arithmetic. The float runs follow the exact one
     kind for kind through 140 events."""
     _kind_for_kind(716725741, 140)
+
+
+def test_a_tail_over_a_stretch_where_r_rises_only_within_its_rounding_stands_on_an_empty_stretch():
+    """Seed 3100000381: at event 361 a zone detaches from one whose lower part has r = 0 all
+    along; the float tail reads r rising below it by 1.2e-14 over the stretch (a rounding), which
+    the regime-B tail's law divided by. The stretch is empty, as in exact arithmetic, and the float
+    run follows the exact one kind for kind through 380 events."""
+    exact, _ = _kind_for_kind(3100000381, 380)
+    assert exact[360].kind is tfe.EventKind.DETACHMENT and exact[361].kind is tfe.EventKind.ZONE_FROZEN

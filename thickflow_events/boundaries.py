@@ -124,9 +124,10 @@ def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     there only when r rises away from the edge (r_x > 0 above a front, r_x < 0 below a tail).
 
     In float mode an offset within its rounding of 0 is 0 (``repose_offset``), and r_x is 0 when it
-    is so but for the rounding of its terms; and a computed r_x that does not rise counts as 0 when
-    r along the segment stays within the rounding of r at height h (beyond that, the edge's law
-    refuses the state)."""
+    is so but for the rounding of its terms; and a computed r_x counts as 0 when r along the
+    segment stays within the rounding of r at height h, where it does not rise (beyond that, the
+    edge's law refuses the state), and below a tail also where it rises (the regime-B tail's law
+    divides by r_x, which is then a rounding)."""
     m = state.model
     pol = state.policy
     D, E = pol.repose_offset(D), pol.repose_offset(E)
@@ -135,8 +136,9 @@ def _empty_at(state, z, end, t, x, h, D, E) -> bool:
         return True
     if pol.exact:
         return False
-    rises = r_x > 0 if end == 0 else r_x < 0
-    return not rises and abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
+    if end == 0 and r_x > 0:
+        return False                       # r rises above a front: grains roll there
+    return abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
 
 
 def _collapse(state, edge, end, t, x, h):
