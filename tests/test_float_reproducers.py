@@ -85,6 +85,15 @@ REPRODUCERS = {
     # instant in exact arithmetic); in floats the new tail read D = -2.5e-15 and r_x = -8.4e-18
     # below it, a rise of r of 1.2e-14 over the stretch, and the regime-B law gave a speed of 0
     3100000381: "r within rounding of 0 all along the stretch below a tail",
+    # refused on the engine before the rules above (an event before the current time, a
+    # regime-B tail or front speed out of its range, r < 0 arriving at a front, 1,700 float
+    # events for 400), complete with them together: no one rule alone brings any of them back
+    716727072: "the rules above together",
+    716727369: "the rules above together",
+    1806000055: "the rules above together",
+    1806000138: "the rules above together",
+    1804000010: "the rules above together",
+    1804000823: "the rules above together",
 }
 
 
