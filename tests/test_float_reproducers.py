@@ -85,6 +85,10 @@ REPRODUCERS = {
     # instant in exact arithmetic); in floats the new tail read D = -2.5e-15 and r_x = -8.4e-18
     # below it, a rise of r of 1.2e-14 over the stretch, and the regime-B law gave a speed of 0
     3100000381: "r within rounding of 0 all along the stretch below a tail",
+    # a tail stood 1 ulp below a static break when the stretch below it was found empty: the
+    # ground written up to the tail left a piece 2.2e-16 wide, which a front then met again and
+    # again at one instant (time could not move on by 3.7e-16)
+    3300000696: "no piece of ground narrower than rounding where a stretch empties",
     # refused on the engine before the rules above (an event before the current time, a
     # regime-B tail or front speed out of its range, r < 0 arriving at a front, 1,700 float
     # events for 400), complete with them together: no one rule alone brings any of them back
@@ -382,3 +386,18 @@ def test_a_tail_over_a_stretch_where_r_rises_only_within_its_rounding_stands_on_
     run follows the exact one kind for kind through 380 events."""
     exact, _ = _kind_for_kind(3100000381, 380)
     assert exact[360].kind is tfe.EventKind.DETACHMENT and exact[361].kind is tfe.EventKind.ZONE_FROZEN
+
+
+def test_a_stretch_that_empties_beside_a_tail_leaves_no_piece_of_ground_narrower_than_rounding():
+    """Seed 3300000696: at event 323 the stretch below a tail 1 ulp below a static break empties;
+    the ground written from the tail's place left a piece 2.2e-16 wide beside that break. The
+    stretch now starts on the break: no piece of the float ground is narrower than 1e-12 of the
+    length scale after 330 events (there was one at event 323)."""
+    scen = fuzzgen.floated(fuzzgen.scenario(3300000696, tfe))
+    sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
+    narrowest = float("inf")
+    for _ in range(330):
+        sim.step()
+        xs = sim.state.ground.xs
+        narrowest = min([narrowest] + [b - a for a, b in zip(xs, xs[1:]) if b > a])
+    assert narrowest > 1e-12 * sim.policy.scales["x"]

@@ -148,6 +148,7 @@ def _collapse(state, edge, end, t, x, h):
     place (docs/model.md §3.3)."""
     z = edge.zone
     m = state.model
+    x = state.snap(x)          # float: the stretch starts on a static break within rounding of x
     x_b = _stretch_end(state, z, end, t)
     h_b = z.h_at(m, x_b, t, end)
     if end == 0:
