@@ -190,8 +190,9 @@ class RunState:
     def snap(self, x, marks=None, within=None):
         """Float mode: a place within rounding of one of ``marks`` is put exactly on the nearest,
         so that no sliver of zero width is ever laid; by default the marks are the wall, the far
-        boundary and the static breaks around x. The rounding is ``within`` when given (the rounding of a
-        moving point's place, ``policy.place_rounding``), else that of lengths. Exact mode: x itself."""
+        boundary and the static breaks around x. The rounding is ``within`` when given (that of a
+        moving point's place, ``policy.place_rounding``), else that of lengths. Exact mode: x
+        itself."""
         pol = self.policy
         if pol.exact:
             return x

@@ -343,7 +343,8 @@ class Zone:
         In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
         size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment;
         and r that falls from above that rounding to within it at a crossing, and does not rise
-        after it, reached 0 there (r within its rounding of 0 all along has not fallen to 0) (in exact arithmetic it reaches 0 at the crossing, then stays or falls).
+        after it, reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or
+        falls); r within its rounding of 0 all along has not fallen to 0.
         That is r falling at its rate, not a jump of r at the crossing that takes it to 0: in exact
         arithmetic r brought to 0 by a jump and then staying there has no zero. Past its last
         crossing, r that stays within that rounding of 0 until the break meets an edge has no zero
