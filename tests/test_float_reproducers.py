@@ -299,8 +299,8 @@ def test_the_slope_ahead_of_a_front_comes_with_the_rounding_of_its_reading():
     h, slope, nxt, rounding = state.static_ahead(None, -0.5e-5)
     assert nxt == -1e-5 and abs(slope - 0.4) < 1e-6
     assert rounding == pol.slope_rounding(h, 1e-5) and 1e-7 < rounding < 1e-6
-    wide = state.static_ahead(None, -1.0)[3]
-    assert wide == pol.slope_rounding(state.static_ahead(None, -1.0)[0], 2.0 - 1e-5) < rounding / 1e4
+    wide_h, _, _, wide = state.static_ahead(None, -1.0)
+    assert wide == pol.slope_rounding(wide_h, 2.0 - 1e-5) < rounding / 1e4
     epile = [(F(-2), F(0)), (F(-1, 10**5), F(9, 10)), (F(0), F(9, 10) + F(4, 10**6))]
     exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1), pile=epile).state
     assert exact.static_ahead(None, F(-1, 2 * 10**5)) == (F(9, 10) + F(2, 10**6), F(2, 5), F(-1, 10**5), 0)

@@ -473,9 +473,14 @@ class Front(Boundary):
         below = state.below(self.zone)
         if below is not None and below.upper.trail is not None:
             marks.append(below.upper.trail[0])
+        pol = state.policy
+        cap = pol.slack("x", x)                   # place_rounding is never more than this
+        marks = [mark for mark in marks if abs(mark - x) <= cap]
+        if not marks:
+            return                                # the usual case: no break near, nothing to read
         z, m = self.zone, state.model
         r_x = laws.rolling_slope(m, z.up.offset(0), z.down.offset(0))
-        within = state.policy.place_rounding(x, self.speed, t, r_x, state.r_slack(z.h_at(m, x, t, 0), t))
+        within = pol.place_rounding(x, self.speed, t, r_x, state.r_slack(z.h_at(m, x, t, 0), t))
         snapped = state.snap(x, marks, within)
         if snapped != x:
             self.x0, self.t0 = snapped, t
