@@ -15,6 +15,8 @@ from __future__ import annotations
 from bisect import bisect_left, bisect_right
 from collections import deque
 from dataclasses import dataclass
+from itertools import islice
+from operator import itemgetter
 from typing import Any
 
 from .kinematics import coordinate, position
@@ -22,6 +24,7 @@ from .kinematics import coordinate, position
 __all__ = ["Family", "BreakPath", "BoundaryPath"]
 
 _UNCHANGED = (None, None, False)
+_OFFSET = itemgetter(2)           # a segment's offset
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,6 +134,18 @@ class Family:
         """The jump of the invariant across break i (right value minus left value)."""
         q = self.breaks[i]
         return self.value(i + 1, q) - self.value(i, q)
+
+    def jumps(self) -> list:
+        """The jump of the invariant across each break, in order (``jump(i)`` for every i)."""
+        segs = self.segments
+        if len(segs) == 1:
+            return []
+        return [(b1 + s1 * q) - (b0 + s0 * q)
+                for q, (s0, b0, _), (s1, b1, _) in zip(self.breaks, segs, islice(segs, 1, None))]
+
+    def offsets(self) -> list:
+        """The offset of each segment, in order (``offset(i)`` for every i)."""
+        return list(map(_OFFSET, self.segments))
 
     @property
     def lowest(self):

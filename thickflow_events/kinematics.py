@@ -13,12 +13,18 @@ Fraction(8, 1)
 
 from __future__ import annotations
 
-__all__ = ["position", "coordinate", "anchored", "meeting_time", "decay_time"]
+__all__ = ["position", "positions", "coordinate", "anchored", "meeting_time", "decay_time"]
 
 
 def position(q, speed, t):
     """Position at time t of the characteristic with coordinate q: ``x = q + speed t``."""
     return q + speed * t
+
+
+def positions(qs, speed, t) -> list:
+    """``position`` of each coordinate in ``qs``, as a list."""
+    shift = speed * t
+    return [q + shift for q in qs]
 
 
 def coordinate(x, speed, t):

@@ -47,6 +47,9 @@ __all__ = [
     "tail_regime_B_speed",
     "rolling_rate_on_downhill",
     "rolling_rate_on_uphill",
+    "rolling_rates_on_downhill",
+    "rolling_rates_on_uphill",
+    "rolling_jumps_down_steps",
     "closed_wall_height",
     "edge_flux",
     "front_emitted_deficit",
@@ -275,6 +278,18 @@ def rolling_rate_on_uphill(model, excess):
     return (model.v + model.v_u) * excess
 
 
+def rolling_rates_on_downhill(model, deficits) -> list:
+    """``rolling_rate_on_downhill`` of each deficit, as a list (the same numbers, in one pass)."""
+    gain = -model.v_u
+    return [gain * d for d in deficits]
+
+
+def rolling_rates_on_uphill(model, excesses) -> list:
+    """``rolling_rate_on_uphill`` of each excess, as a list (the same numbers, in one pass)."""
+    gain = model.v + model.v_u
+    return [gain * e for e in excesses]
+
+
 # --- The same laws in deficit form, for long float runs -------------------------------------------
 # Late in a run h_x -> theta_f and R_x -> k theta_f; the differences carry the physics. Written in
 # the differences, the laws above lose nothing to cancellation in floats (and are identical in
@@ -500,6 +515,14 @@ def tail_speed(model, regime, deficit, excess):
 def rolling_jump_across_step(model, h_jump):
     """The jump of r carried by a jump [h] of the uphill family at fixed R: ``[r] = -k [h]`` (docs/model.md §2)."""
     return -model.k * h_jump
+
+
+def rolling_jumps_down_steps(model, h_jumps) -> list:
+    """The jump of r along a downhill line as it crosses each uphill break of ``h_jumps`` (the jumps
+    [h] of h across them, right minus left): it crosses from right to left, so R fixed gives
+    ``k [h]`` (``rolling_jump_across_step`` of -[h])."""
+    k = model.k
+    return [k * j for j in h_jumps]
 
 
 def open_edge_is_steady(model, deficit, excess, inflow_slope) -> bool:

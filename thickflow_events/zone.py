@@ -20,10 +20,12 @@ True
 
 from __future__ import annotations
 
+from itertools import islice
+
 from . import laws
 from .boundaries import Front, Tail, land_on_ground
 from .events import EventKind, Fired, Regime
-from .kinematics import decay_time, meeting_time
+from .kinematics import decay_time, meeting_time, positions
 
 __all__ = ["Zone"]
 
@@ -194,19 +196,27 @@ class Zone:
         fresh = {}                         # order -> (r, magnitude, segment) computed now
         slack = None if pol.exact else pol.slack
         lo_s, hi_s = lo.speed, hi.speed
-        dx, ux = [], []
         new_d, new_u = {}, {}
+        dx = positions(down.breaks, down.speed, t) if down.breaks else []
+        ux = positions(up.breaks, up.speed, t) if up.breaks else []
         for fam, side, xs, kept, new, changed, other in ((down, 0, dx, kept_d, new_d, up_low, up),
                                                          (up, 1, ux, kept_u, new_u, down_high, down)):
-            speed, x_of, order = fam.speed, fam.x_of, nd * side
-            for n, q in enumerate(fam.breaks):
-                x = x_of(q, t)
-                xs.append(x)
+            speed, order, other_speed = fam.speed, nd * side, other.speed
+            # the closing speeds of the edges that come toward the family's breaks (None: never)
+            from_lo = lo_s - speed if lo_s > speed else None
+            from_hi = speed - hi_s if hi_s < speed else None
+            for n, (q, x) in enumerate(zip(fam.breaks, xs)):
                 # when the break meets an edge that comes toward it (None: never)
-                end = t + (x - xl) / (lo_s - speed) if lo_s > speed else None
-                if hi_s < speed:
-                    when = t + (xh - x) / (speed - hi_s)
-                    end = when if end is None or when < end else end
+                if from_lo is not None:
+                    end = t + (x - xl) / from_lo
+                    if from_hi is not None:
+                        when = t + (xh - x) / from_hi
+                        if when < end:
+                            end = when
+                elif from_hi is not None:
+                    end = t + (xh - x) / from_hi
+                else:
+                    end = None
                 if end is not None and end <= t:
                     continue                  # it meets an edge now: its r is that edge's to read
                 # the bound kept holds until the break reaches the part of the other family that
@@ -214,7 +224,7 @@ class Zone:
                 low = kept.get(q, False)
                 if low is not False and changed is not None:
                     # a coordinate is the characteristic's place at t = 0
-                    reach = meeting_time(q, speed, changed, other.speed, zero)
+                    reach = meeting_time(q, speed, changed, other_speed, zero)
                     if reach is None:
                         low = False                   # it met that part before t = 0: recompute
                     else:
@@ -274,24 +284,24 @@ class Zone:
         zero = m.zero
         if side == 0:
             up = self.up
-            nu = len(up.breaks)
-            ro = pol.repose_offset
-            rate = [laws.rolling_rate_on_downhill(m, ro(up.offset(n))) for n in range(nu + 1)]
-            jump = [laws.rolling_jump_across_step(m, -up.jump(n)) for n in range(nu)]
-            fall, drop = [rate[0]], [zero]
-            for n in range(1, nu + 1):
-                fall.append(min(fall[-1], rate[n]))
-                drop.append(drop[-1] + min(jump[n - 1], zero))
+            rate = laws.rolling_rates_on_downhill(m, pol.repose_offsets(up.offsets()))
+            jump = laws.rolling_jumps_down_steps(m, up.jumps())
+            low, ahead = rate[0], zip(islice(rate, 1, None), jump)     # segment n, the break below it
         else:
             down = self.down
-            nd = len(down.breaks)
-            ro = pol.repose_offset
-            rate = [laws.rolling_rate_on_uphill(m, ro(down.offset(n))) for n in range(nd + 1)]
-            jump = [down.jump(n) for n in range(nd)]
-            fall, drop = [rate[nd]], [zero]
-            for n in range(nd - 1, -1, -1):
-                fall.append(min(fall[-1], rate[n]))
-                drop.append(drop[-1] + min(jump[n], zero))
+            rate = laws.rolling_rates_on_uphill(m, pol.repose_offsets(down.offsets()))
+            jump = down.jumps()
+            low, ahead = rate[-1], zip(reversed(rate[:-1]), reversed(jump))   # segment n, the break above it
+        total = zero
+        fall, drop = [low], [total]
+        for r_n, jump_n in ahead:              # away from the far end: the lowest rate, the drops so far
+            if r_n < low:
+                low = r_n
+            if jump_n < zero:
+                total = total + jump_n
+            fall.append(low)
+            drop.append(total)
+        if side:
             fall.reverse()
             drop.reverse()
         tables[side] = out = (rate, jump, fall, drop)
