@@ -49,6 +49,12 @@ REPRODUCERS = {
     # a front met a stretch of ground 1e-7 wide between two heights of 10: its slope, read off
     # them, lay 6e-6 of itself above theta_f (their rounding), and the regime-B law refused it
     900006228: "the slope of a narrow stretch, within its rounding of theta_f",
+    # a critical trail (slope theta_f = 2, exactly, by its law) written into the ground read 2.9e-11
+    # below theta_f off its two heights of 13, 0.054 apart (their rounding allows 4.8e-10): the
+    # front emitted D = 2.9e-14 for 0, the wall (gain k v_u / v = 999) made it E = 2.9e-11, and a
+    # front that retreats in exact arithmetic (E = 0) advanced at -1.4e-13; the float run
+    # detached where the exact one does not, and was refused 80 events on (speed below -v)
+    716827487: "a slope read off two heights a rounding below theta_f",
     # a regime-A front reaches a static break as its r- reaches 0: one instant in exact
     # arithmetic. In floats the zero, known only to 2.5e-8, came 7.5e-11 early; the front was
     # put on the break, 1.5e-11 away, and read r- there across a slope of r of 108: -1.6e-9
@@ -211,6 +217,38 @@ def test_a_slope_read_off_close_heights_is_theta_f_within_their_rounding():
     exact = tfe.ThickFlow(F(1, 60), F(1, 2), F(1, 3))
     assert exact.policy.slope_rounding(F(10), F(1, 10**7)) == 0
     assert laws.static_slope(exact, F(1, 3) + F(1, 10**9), 0) == F(1, 3) + F(1, 10**9)
+
+
+def test_a_slope_read_a_rounding_below_theta_f_off_two_heights_is_theta_f():
+    """Seed 716827487's ground: a critical trail written into the ground between heights of
+    13.0130 and 13.1213, 0.0542 apart, reads 2.9e-11 below theta_f = 2 (1.5e-11 of it, beyond the
+    regime threshold's 1e-12); over that width the heights' rounding allows 4.8e-10, so the laws
+    read theta_f, as above it. Controls: the same slope over a stretch 100 times wider (a rounding
+    of 4.8e-12) stays as it is, and so does a near-critical slope, 1e-6 below theta_f, over the
+    narrow stretch; exact mode has no such allowance."""
+    m = tfe.ThickFlow(1 / 400, 2.5, 2.0)
+    pol = m.policy
+    lo, hi, width = 13.012954803198227, 13.121288136529984, 0.05416666666666625
+    read = (hi - lo) / width
+    assert 2.8e-11 < 2.0 - read < 3e-11
+    rounding = pol.slope_rounding(hi, width)
+    assert 4e-10 < rounding < 5e-10
+    assert laws.static_slope(m, read, rounding) == 2.0
+    assert laws.static_slope(m, read, pol.slope_rounding(hi, 100 * width)) == read
+    assert laws.static_slope(m, read) == read
+    near = 2.0 * (1 - 1e-6)
+    assert laws.static_slope(m, near, rounding) == near
+    exact = tfe.ThickFlow(F(1, 400), F(5, 2), F(2))
+    assert laws.static_slope(exact, F(2) - F(1, 10**11), exact.policy.slope_rounding(F(13), F(1, 20))) == F(2) - F(1, 10**11)
+
+
+def test_a_front_over_a_critical_trail_written_into_the_ground_follows_the_exact_run():
+    """Seed 716827487: at event 34 a front reads a critical trail written into the ground, a
+    rounding below theta_f; the deficit it emitted, amplified 999 times at the wall, turned a
+    retreat at event 144 into an advance at -1.4e-13, and event 145 into a detachment. Now the
+    float run follows the exact one kind for kind through 171 events."""
+    exact, _ = _kind_for_kind(716827487, 171)
+    assert exact[144].kind is tfe.EventKind.DOWNHILL_AT_FRONT     # the float run detached here
 
 
 def test_the_ground_gives_the_width_of_the_piece_it_reads_a_slope_off():

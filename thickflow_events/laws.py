@@ -326,10 +326,14 @@ def static_slope(model, g_slope, rounding=0):
     one lies exactly at it: in float mode a slope within rounding of theta_f (or above it by no more
     than the laws' allowance, or than ``rounding``, the slope's own rounding when it was read off
     two heights close together) is theta_f itself, so that a critical pile emits exactly what the
-    laws say over it, with no spurious deficit for the wall to amplify."""
+    laws say over it, with no spurious deficit for the wall to amplify. Below theta_f the allowance
+    is that of the regime threshold (``policy.threshold``), or ``rounding`` when it is larger: a
+    slope read off two heights is known no better than that on either side (a critical trail
+    written into the ground reads a little below theta_f as often as above it)."""
     theta = model.theta_f
     slack = _slack(model, theta)
-    if g_slope > theta - model.policy.threshold(theta) and not g_slope > theta + (
+    below = model.policy.threshold(theta)
+    if g_slope > theta - (rounding if rounding > below else below) and not g_slope > theta + (
             rounding if rounding > slack else slack):
         return theta
     return g_slope
