@@ -2,10 +2,14 @@
 certificate to the next, and looking no further than the zone's horizon (its watchers' next
 events), change which breaks are followed, never the events."""
 
+from fractions import Fraction as F
+
 import pytest
 
 import thickflow_events as tfe
+from thickflow_events import laws
 from thickflow_events.family import Family
+from thickflow_events.kinematics import positions
 from thickflow_events.zone import Zone
 
 import fuzzgen
@@ -147,3 +151,61 @@ def test_a_family_reports_where_it_changed_and_then_forgets():
     assert fam.take_changes() == (F(-5), None, True)
     fam.split(F(0), F(1), [])
     assert fam.take_changes()[2] is True
+
+
+def _scalar_tables(zone, m, pol, side):
+    """The tables of ``Zone._rates_ahead`` built one law at a time: the rate of r along a break
+    of one family in each segment of the other, the jump of r at each crossing, the lowest rate
+    and the sum of the drops of r ahead (side 0: downhill breaks, ahead is below; 1: uphill, above)."""
+    if side == 0:
+        fam = zone.up
+        rates = [laws.rolling_rate_on_downhill(m, pol.repose_offset(fam.offset(n))) for n in range(len(fam.segments))]
+        jumps = [laws.rolling_jump_across_step(m, -fam.jump(n)) for n in range(len(fam.breaks))]
+        fall = [min(rates[:n + 1]) for n in range(len(rates))]
+        drop = [sum((min(j, m.zero) for j in jumps[:n]), m.zero) for n in range(len(rates))]
+    else:
+        fam = zone.down
+        rates = [laws.rolling_rate_on_uphill(m, pol.repose_offset(fam.offset(n))) for n in range(len(fam.segments))]
+        jumps = [fam.jump(n) for n in range(len(fam.breaks))]
+        fall = [min(rates[n:]) for n in range(len(rates))]
+        drop = [sum((min(j, m.zero) for j in reversed(jumps[n:])), m.zero) for n in range(len(rates))]
+    return rates, jumps, fall, drop
+
+
+@pytest.mark.parametrize("exact", [True, False])
+def test_the_tables_of_rates_are_the_laws_one_segment_at_a_time(exact):
+    """A zone builds the rates of r ahead of its breaks from whole lists of offsets and jumps
+    (``laws.rolling_jumps_down_steps``, ``Family.offsets``, ``Family.jumps``) and reads the
+    breaks' places as one list (``kinematics.positions``): the same numbers, to the last bit, as
+    the laws applied one segment at a time, at every event of a pile of terraces whose zones
+    carry tens of breaks."""
+    theta = F(1, 2)
+    pile = [(F(0), F(3))]                     # terraces 1 long, risers 1/2 long at slope theta_f / 2
+    for _ in range(12):
+        x, h = pile[-1]
+        pile += [(x - 1, h), (x - F(3, 2), h - theta / 4)]
+    pile = pile[::-1]
+    if not exact:
+        pile = [(float(x), float(h)) for x, h in pile]
+    m = tfe.ThickFlow(F(3, 10), 1, theta) if exact else tfe.ThickFlow(0.3, 1.0, 0.5)
+    sim = tfe.Simulation(m, r0=1, pile=pile)
+    pol, widest = m.policy, 0
+    for _ in range(150):
+        sim.step()
+        for z in sim.state.zones:
+            widest = max(widest, len(z.up.breaks), len(z.down.breaks))
+            for side in (0, 1):
+                assert z._rates_ahead(m, pol, side, [None, None]) == _scalar_tables(z, m, pol, side)
+            for fam in (z.up, z.down):
+                assert positions(fam.breaks, fam.speed, sim.time) == [fam.x_of(q, sim.time) for q in fam.breaks]
+    assert widest >= 8
+
+
+def test_a_table_of_rates_with_a_wrong_sign_is_caught():
+    """Control: the downhill law with the deficit's sign turned differs from the zone's table."""
+    m = tfe.ThickFlow(F(3, 10), 1, F(1, 2))
+    sim = tfe.Simulation(m, r0=1, fast=False)
+    sim.run_events(7)
+    z = sim.state.zones[0]
+    rates = z._rates_ahead(m, m.policy, 0, [None, None])[0]
+    assert rates != [laws.rolling_rate_on_downhill(m, -z.up.offset(n)) for n in range(len(z.up.segments))]

@@ -13,6 +13,9 @@ Fraction(8, 1)
 
 from __future__ import annotations
 
+from itertools import repeat
+from operator import add
+
 __all__ = ["position", "positions", "coordinate", "anchored", "meeting_time", "decay_time"]
 
 
@@ -23,8 +26,7 @@ def position(q, speed, t):
 
 def positions(qs, speed, t) -> list:
     """``position`` of each coordinate in ``qs``, as a list."""
-    shift = speed * t
-    return [q + shift for q in qs]
+    return list(map(add, qs, repeat(speed * t)))
 
 
 def coordinate(x, speed, t):

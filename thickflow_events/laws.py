@@ -19,6 +19,9 @@ object with ``v``, ``v_u``, ``theta_f``, ``k`` and ``c``) and works in the model
 
 from __future__ import annotations
 
+from itertools import repeat
+from operator import mul
+
 from .errors import UnsupportedRegimeError
 from .numbers import square_root
 from .surd import QuadraticSurd
@@ -47,8 +50,6 @@ __all__ = [
     "tail_regime_B_speed",
     "rolling_rate_on_downhill",
     "rolling_rate_on_uphill",
-    "rolling_rates_on_downhill",
-    "rolling_rates_on_uphill",
     "rolling_jumps_down_steps",
     "closed_wall_height",
     "edge_flux",
@@ -276,18 +277,6 @@ def rolling_rate_on_downhill(model, deficit):
 def rolling_rate_on_uphill(model, excess):
     """Along an uphill line, ``dr/dt = (v + v_u)(R_x - k theta_f) = (v + v_u) excess`` (docs/model.md §2)."""
     return (model.v + model.v_u) * excess
-
-
-def rolling_rates_on_downhill(model, deficits) -> list:
-    """``rolling_rate_on_downhill`` of each deficit, as a list (the same numbers, in one pass)."""
-    gain = -model.v_u
-    return [gain * d for d in deficits]
-
-
-def rolling_rates_on_uphill(model, excesses) -> list:
-    """``rolling_rate_on_uphill`` of each excess, as a list (the same numbers, in one pass)."""
-    gain = model.v + model.v_u
-    return [gain * e for e in excesses]
 
 
 # --- The same laws in deficit form, for long float runs -------------------------------------------
@@ -525,8 +514,7 @@ def rolling_jumps_down_steps(model, h_jumps) -> list:
     """The jump of r along a downhill line as it crosses each uphill break of ``h_jumps`` (the jumps
     [h] of h across them, right minus left): it crosses from right to left, so R fixed gives
     ``k [h]`` (``rolling_jump_across_step`` of -[h])."""
-    k = model.k
-    return [k * j for j in h_jumps]
+    return list(map(mul, repeat(model.k), h_jumps))
 
 
 def open_edge_is_steady(model, deficit, excess, inflow_slope) -> bool:

@@ -20,8 +20,6 @@ True
 
 from __future__ import annotations
 
-from itertools import islice
-
 from . import laws
 from .boundaries import Front, Tail, land_on_ground
 from .events import EventKind, Fired, Regime
@@ -282,19 +280,28 @@ class Zone:
         i-1..0; ahead of an uphill break in downhill segment j, segments j..nd and breaks j..nd-1.
         """
         zero = m.zero
+        ro = pol.repose_offset
         if side == 0:
             up = self.up
-            rate = laws.rolling_rates_on_downhill(m, pol.repose_offsets(up.offsets()))
-            jump = laws.rolling_jumps_down_steps(m, up.jumps())
-            low, ahead = rate[0], zip(islice(rate, 1, None), jump)     # segment n, the break below it
+            rate_of = laws.rolling_rate_on_downhill
+            rate = [rate_of(m, ro(o)) for o in up.offsets()]
+            jump = up.jumps()
+            if jump:
+                jump = laws.rolling_jumps_down_steps(m, jump)
+            ahead = range(1, len(rate))             # from the lowest segment up: segment n, the break below it
+            below = -1
         else:
             down = self.down
-            rate = laws.rolling_rates_on_uphill(m, pol.repose_offsets(down.offsets()))
+            rate_of = laws.rolling_rate_on_uphill
+            rate = [rate_of(m, ro(o)) for o in down.offsets()]
             jump = down.jumps()
-            low, ahead = rate[-1], zip(reversed(rate[:-1]), reversed(jump))   # segment n, the break above it
+            ahead = range(len(rate) - 2, -1, -1)    # from the highest segment down: segment n, the break above it
+            below = 0
+        low = rate[0] if side == 0 else rate[-1]
         total = zero
         fall, drop = [low], [total]
-        for r_n, jump_n in ahead:              # away from the far end: the lowest rate, the drops so far
+        for n in ahead:                         # the lowest rate, the drops so far
+            r_n, jump_n = rate[n], jump[n + below]
             if r_n < low:
                 low = r_n
             if jump_n < zero:
