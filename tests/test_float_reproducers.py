@@ -55,6 +55,16 @@ REPRODUCERS = {
     # front that retreats in exact arithmetic (E = 0) advanced at -1.4e-13; the float run
     # detached where the exact one does not, and was refused 80 events on (speed below -v)
     716827487: "a slope read off two heights a rounding below theta_f",
+    # a thin wedge of rolling grains late in a run (v/v_u = 1000, t = 38,361): r = 6.3e-8 on a
+    # downhill break, 9e-13 of its terms (|c t| + |k h| = 6.7e4), read as 0 but for rounding; the
+    # float run detached and froze the wedge where the exact run has a downhill_at_front, and
+    # its profiles ended 7.9e-9 off the exact ones. Five more seeds did the same (1e-9 to 2.6e-9)
+    716825979: "a thin wedge of rolling grains is not r = 0",
+    716822587: "a thin wedge of rolling grains is not r = 0 (three times)",
+    716823737: "a thin wedge of rolling grains is not r = 0 (four times)",
+    # a ground slope read a rounding below theta_f (the rule of 716827487) gave the float run
+    # eleven events more than the exact one, and profiles 4.6e-9 off
+    716825860: "a slope read off two heights a rounding below theta_f, in a closed cell",
     # a regime-A front reaches a static break as its r- reaches 0: one instant in exact
     # arithmetic. In floats the zero, known only to 2.5e-8, came 7.5e-11 early; the front was
     # put on the break, 1.5e-11 away, and read r- there across a slope of r of 108: -1.6e-9
@@ -249,6 +259,30 @@ def test_a_front_over_a_critical_trail_written_into_the_ground_follows_the_exact
     float run follows the exact one kind for kind through 171 events."""
     exact, _ = _kind_for_kind(716827487, 171)
     assert exact[144].kind is tfe.EventKind.DOWNHILL_AT_FRONT     # the float run detached here
+
+
+def test_r_is_0_but_for_rounding_only_within_the_rounding_it_gathers():
+    """``cancelled`` takes r for 0 within ``CANCEL_ROUNDING`` (1e-13) of its terms: above the
+    residue a run leaves where exact arithmetic gives 0 (at most 6e-14 of the terms over the fuzz
+    runs), below a thin wedge of rolling grains late in a run. Seed 716825979's wedge: r = 6.26e-8
+    against terms of 6.7e4 (9.3e-13 of them); the rounding of R_ROUNDING (1e-12) of the terms took
+    it for 0. Exact mode: only 0 is 0."""
+    pol = tfe.ThickFlow(1500.0, 1.5, 7 / 6).policy
+    size = 6.7e4
+    assert not pol.cancelled(6.26e-8, size)
+    assert not pol.cancelled(-6.26e-8, size)
+    assert pol.cancelled(6e-14 * size, size)                 # a residue of rounding
+    assert not pol.cancelled(3.5e-13 * size, size)           # the thinnest wedge the fuzz found
+    exact = tfe.ThickFlow(F(1500), F(3, 2), F(7, 6)).policy
+    assert not exact.cancelled(F(1, 10**30), F(10**5)) and exact.cancelled(F(0), F(10**5))
+
+
+def test_a_thin_wedge_late_in_a_run_rolls_on_as_in_exact_arithmetic():
+    """Seed 716825979 (v/v_u = 1000): at t = 38,361 a downhill break with r = 6.3e-8 reaches the
+    front (event 216). The float run took that r for 0 and detached there; now it follows the
+    exact run kind for kind to its end, 294 events."""
+    exact, _ = _kind_for_kind(716825979, 294)
+    assert exact[216].kind is tfe.EventKind.DOWNHILL_AT_FRONT
 
 
 def test_the_ground_gives_the_width_of_the_piece_it_reads_a_slope_off():

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from .errors import UnsupportedRegimeError
 
-__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "OFFSET_ROUNDING", "REPOSE_ROUNDING", "OFFSET_RELATIVE", "CHECK_ALLOWANCE"]
+__all__ = ["ExactPolicy", "FloatPolicy", "ROUNDING", "LAW_ROUNDING", "THRESHOLD_ROUNDING", "SLOPE_ROUNDING", "DOUBT_LIMIT", "R_ROUNDING", "CANCEL_ROUNDING", "OFFSET_ROUNDING", "REPOSE_ROUNDING", "OFFSET_RELATIVE", "CHECK_ALLOWANCE"]
 
 #: Relative allowance for positions, times, heights and thicknesses in float mode: far above the
 #: rounding of a few hundred operations, far below any physical difference the laws resolve.
@@ -63,6 +63,15 @@ CHECK_ALLOWANCE = 100
 #: as the terms carry the rounding of every event that moved the breaks since (10^4 time units and
 #: a few hundred events leave it near 500 ulps).
 R_ROUNDING = 1e-12
+
+#: The relative rounding of a difference that exact arithmetic makes 0 (r = u - c t - k h on a
+#: break, r_x beside an empty edge) against the size of its terms, within which ``cancelled`` takes
+#: it for 0 (450 to 900 ulps of the terms). The residues measured where exact arithmetic gives 0,
+#: over the differential fuzz, are at most 6e-14 of the terms; a thin wedge of rolling grains late
+#: in a run has r of 3.5e-13 to 1e-12 of them, and taking it for 0 detaches and freezes what still
+#: rolls. Tighter than R_ROUNDING, which bounds the rounding of r where it is compared with
+#: other numbers.
+CANCEL_ROUNDING = 1e-13
 
 #: The largest rounding of a decay time (r / rate), relative to the time: beyond it two events are
 #: distinct whatever the rounding of r.
@@ -251,8 +260,8 @@ class FloatPolicy:
 
     def cancelled(self, value, size) -> bool:
         """True when ``value``, a difference of terms of this ``size``, is 0 but for their rounding
-        (``R_ROUNDING`` of them: a few thousand ulps)."""
-        return abs(value) <= R_ROUNDING * size
+        (``CANCEL_ROUNDING`` of them)."""
+        return abs(value) <= CANCEL_ROUNDING * size
 
     def negative(self, value, what: str, scale=0.0) -> bool:
         """True when value is below minus rounding (of a quantity of size ``scale``)."""
