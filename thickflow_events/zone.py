@@ -286,22 +286,22 @@ class Zone:
             rate_of = laws.rolling_rate_on_downhill
             rate = [rate_of(m, ro(o)) for o in up.offsets()]
             jump = up.jumps()
-            if jump:
+            if jump:                                # (no call when there is no break)
                 jump = laws.rolling_jumps_down_steps(m, jump)
             ahead = range(1, len(rate))             # from the lowest segment up: segment n, the break below it
-            below = -1
+            step = -1
         else:
             down = self.down
             rate_of = laws.rolling_rate_on_uphill
             rate = [rate_of(m, ro(o)) for o in down.offsets()]
             jump = down.jumps()
             ahead = range(len(rate) - 2, -1, -1)    # from the highest segment down: segment n, the break above it
-            below = 0
+            step = 0
         low = rate[0] if side == 0 else rate[-1]
         total = zero
         fall, drop = [low], [total]
         for n in ahead:                         # the lowest rate, the drops so far
-            r_n, jump_n = rate[n], jump[n + below]
+            r_n, jump_n = rate[n], jump[n + step]
             if r_n < low:
                 low = r_n
             if jump_n < zero:
