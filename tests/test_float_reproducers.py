@@ -13,6 +13,8 @@ import pytest
 
 import thickflow_events as tfe
 from thickflow_events import laws
+from thickflow_events.boundaries import ClimbingStep
+from thickflow_events.events import Regime
 from thickflow_events.policy import FloatPolicy
 from thickflow_events.static import StaticProfile
 from thickflow_events.zone import Zone
@@ -105,6 +107,20 @@ REPRODUCERS = {
     # ground written up to the tail left a piece 2.2e-16 wide, which a front then met again and
     # again at one instant (time could not move on by 3.7e-16)
     3300000696: "no piece of ground narrower than rounding where a stretch empties",
+    # r reached 0 on a reflected step that had left the foot of a cliff 2.1e-10 before, climbing
+    # at v_u; within the rounding of lengths (1.2e-9) the split was put back on the cliff, though
+    # the step's place is known to 5.6e-11 there (r_x = -25): the new tail read r = 5.2e-9, four
+    # times r's rounding, as a regime-A jump, the part above lost the step, and 14 events on a
+    # step of h reached that tail with a jump of r larger than its r-
+    3300000794: "a detachment on a step put back on the cliff it left",
+    # a small zone (0.0011 wide, h = 0.24) detached low on a pile 30.8 tall: its regime-A tail
+    # read r- = 2.0e-9 (known to 2e-15; r's rounding, 1e-12 of its terms of 1.59, is 1.6e-12) and
+    # took it for 0 within r_slack = 3.1e-9, whose floor is the pile's height: the tail turned to
+    # B and the zone froze at once, 0.0147 before the exact run. And two uphill breaks reached a
+    # tail 4.6e-9 apart: the 3.45e-10 of trail between was not written, which left the ground
+    # under it, a cliff 0.405 lower, as a pit the laws never lay; a front fell into it, and the
+    # float run was refused 8 events on (an event before the current time)
+    716824144: "a regime-A tail's genuine jump below r_slack; a trail sliver over a cliff",
     # refused on the engine before the rules above (an event before the current time, a
     # regime-B tail or front speed out of its range, r < 0 arriving at a front, 1,700 float
     # events for 400), complete with them together: no one rule alone brings any of them back
@@ -473,3 +489,85 @@ def test_a_stretch_that_empties_beside_a_tail_leaves_no_piece_of_ground_narrower
         xs = sim.state.ground.xs
         narrowest = min([narrowest] + [b - a for a, b in zip(xs, xs[1:]) if b > a])
     assert narrowest > 1e-12 * sim.policy.scales["x"]
+
+
+def _float_run_of(seed, events):
+    scen = fuzzgen.floated(fuzzgen.scenario(seed, tfe))
+    sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
+    for _ in range(events):
+        sim.step()
+    return sim
+
+
+def test_a_regime_A_tail_keeps_a_jump_above_the_rounding_of_r():
+    """Seed 716824144's 27th event: an uphill break reaches the regime-A tail of a zone 0.0011 wide
+    at h = 0.24, whose r- = 2.0e-9 then falls at -1.4e-7 to 0 as the tail meets the front, 0.0147
+    later (the zone freezes then, exact event 28). r's terms are 1.59, so r is known to 1.6e-12;
+    r_slack (3.1e-9) is floored by the pile's height, 30.8. The tail keeps its jump, as its
+    certificate does (``r_zero``); an r- within r's rounding turns it to B (control)."""
+    sim = _float_run_of(716824144, 27)
+    tail = sim.state.zones[2].upper
+    x, h, _, _, r_minus = tail.zone.edge_state(sim.model, -1, sim.time)
+    assert 1e-9 < r_minus < sim.state.r_slack(h, sim.time)
+    assert tail.regime is laws.Regime.A and tail.speed == -sim.model.v
+    e = sim.step()
+    assert e.kind.value == "zone_frozen" and abs(e.time - 10.080136910120531) <= 1e-9 * 10.08
+    # control: the rule's allowance is r's own rounding, and a residue within it is 0
+    allowance = sim.state.r_rounding(h, sim.time)
+    assert allowance == pytest.approx(1e-12 * laws.rolling_magnitude(sim.model, h, sim.time))
+    assert laws.tail_regime(laws.Regime.A, allowance / 2, allowance) is laws.Regime.B
+    assert laws.tail_regime(laws.Regime.A, r_minus, allowance) is laws.Regime.A
+    assert tfe.ThickFlow(F(3, 40), F(3, 4), F(2)).policy.r_rounding(F(3, 2)) == 0
+
+
+def test_a_trail_sliver_is_written_with_the_next_piece_not_dropped():
+    """Seed 716824144's events 77 and 78: two uphill breaks reach a regime-A tail 4.6e-9 apart; it
+    lays 3.45e-10 of trail between them, narrower than the rounding of lengths (1.7e-9), over
+    ground that lies 0.405 lower (the foot of the cliff the tail climbs). The sliver is not written
+    as a piece of its own, nor dropped: it starts the next trail, so the ground stays a cliff and
+    a slope, with no pit (the exact profile, within the rounding of heights); and no break within rounding of
+    another is laid (control)."""
+    ex = tfe.Simulation(tfe.ThickFlow(*fuzzgen.scenario(716824144, tfe)["model"]),
+                        **fuzzgen.scenario(716824144, tfe)["kwargs"])
+    for _ in range(79):
+        ex.step()
+    sim = _float_run_of(716824144, 79)          # the zone has frozen: its trail is all written
+    g, ge = sim.state.ground, ex.state.ground
+    for x in (-0.9505797966, -0.9505797965, -0.9505797964):    # the pit was 0.405 deep
+        assert abs(g.value_left(x) - float(ge.value_left(F(x)))) <= sim.state.policy.slack("r", 2.2)
+    near = [x for x in g.xs if -0.95058 < x < -0.95057]
+    assert len(near) == 1, near
+
+
+def test_a_detachment_is_put_on_a_static_break_only_within_the_rounding_of_its_own_place():
+    """Seed 3300000794: at event 182 r reaches 0 on a reflected step of h that left the foot of a
+    cliff 2.1e-10 before, climbing at v_u = 1, with r_x = -25 beside it. Within the rounding of
+    lengths (1.2e-9) but not within that of its own place (``Zone.split_rounding``, 5.6e-11: r
+    changes by 5.2e-9 over the 2.1e-10, four times its rounding of 1.4e-9), the split stays on the
+    step, as in exact arithmetic: the tail below is regime B, the part above climbs with the step.
+    A split within the rounding of its own place is still put on the break (control)."""
+    scen = fuzzgen.scenario(3300000794, tfe)
+    sims = [tfe.Simulation(tfe.ThickFlow(*s["model"]), **s["kwargs"]) for s in (scen, fuzzgen.floated(scen))]
+    for sim in sims:
+        sim.run_events(181)
+    exact, approx = sims
+    z = approx.state.zones[0]
+    t, x = z.due, z.split_at
+    cliff = approx.state.ground.breaks_around(x)[0]
+    assert 2e-10 < x - cliff < approx.policy.slack("x", x)
+    e, f = exact.step(), approx.step()
+    assert e.kind is f.kind is tfe.EventKind.DETACHMENT
+    assert abs(f.x - float(e.x)) <= 1e-14 * abs(f.x)                 # it was put on the cliff
+    for sim in sims:
+        lower, upper = sim.state.zones[0], sim.state.zones[1]
+        assert lower.upper.regime is Regime.B
+        assert isinstance(upper.lower, ClimbingStep)
+    # the rule: the rounding of the split's own place, and a control within it
+    fl = fuzzgen.floated(scen)
+    again = tfe.Simulation(tfe.ThickFlow(*fl["model"]), **fl["kwargs"])
+    again.run_events(181)
+    z = again.state.zones[0]
+    within = z.split_rounding(again.state, x, t)
+    assert 5e-11 < within < 6e-11
+    assert again.state.snap(x, [cliff], within) == x
+    assert again.state.snap(cliff + within / 2, [cliff], within) == cliff

@@ -613,29 +613,41 @@ class Tail(Boundary):
         z = self.zone
         touched = [self, z]
         x, h, D, E, r_minus = z.edge_state(m, -1, t)
-        state.commit_trail(self, x, h, t)
+        pending = state.commit_trail(self, x, h, t)
         # a regime-A tail over a slope above repose keeps its jump as it grows from 0; a regime-B one
         # turns to A there once no empty stretch lies below it (docs/model.md §3.7)
-        self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t),
+        self.regime = laws.tail_regime(self.regime, r_minus, self._r_allowance(state, h, t),
                                        self.regime is Regime.A and laws.erodes(m, D))
+        collapsed = False
         while self.regime is Regime.B and not self._on_lower_edge(state, x, t) and _empty_at(state, z, -1, t, x, h, D, E):
             x = _collapse(state, self, -1, t, x, h)
+            collapsed = True
             touched.append(z.lower)
             x, h, D, E, r_minus = z.edge_state(m, -1, t)
-            self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t))
+            self.regime = laws.tail_regime(self.regime, r_minus, self._r_allowance(state, h, t))
+        # a sliver of trail not written starts the next one (unless a stretch collapsed below it)
+        start = pending if pending is not None and not collapsed else (x, h)
         if self._on_lower_edge(state, x, t):
             s = z.lower.speed                      # nothing rolls: the zone freezes now
             self.anchor(x, t, s)
-            self.trail = (x, h, z.up.slope(-1))
+            self.trail = (*start, z.up.slope(-1))
         else:
-            self.regime = laws.tail_regime(self.regime, r_minus, state.r_slack(h, t), laws.erodes(m, D))
+            self.regime = laws.tail_regime(self.regime, r_minus, self._r_allowance(state, h, t), laws.erodes(m, D))
             s = laws.tail_speed(m, self.regime, D, E)
             self.anchor(x, t, s)
-            self.trail = (x, h, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(-1), s), "tail", x))
+            self.trail = (*start, laws.standing_slope(m, laws.frozen_slope(m, z.up.slope(-1), s), "tail", x))
         above = state.above(z)
         if above is not None:
             touched.append(above.lower)
         return touched
+
+    def _r_allowance(self, state, h, t):
+        """Within what r- counts as 0 for this tail's regime (0 in exact mode). A regime-A tail keeps
+        its jump while r- is above r's own rounding (``RunState.r_rounding``), as its certificate
+        does (``r_zero`` turns it to B now only within that rounding): the height scale's floor of
+        ``r_slack`` would drop a genuine jump on a small zone low on a tall pile. A regime-B tail
+        turns to A only past ``r_slack``."""
+        return state.r_rounding(h, t) if self.regime is Regime.A else state.r_slack(h, t)
 
     def _meet_step(self, state, t, x):
         """A step of h, higher on its downhill side, reaches the tail from below (docs/model.md §3.3).

@@ -113,6 +113,10 @@ class ExactPolicy:
         """The rounding of the time at which r decays to 0 at ``rate``: none."""
         return 0
 
+    def r_rounding(self, magnitude):
+        """The rounding of r computed from terms of size ``magnitude``: none."""
+        return 0
+
     def place_rounding(self, x, speed, t, r_slope=0, r_rounding=0):
         """The rounding of the place of a point moving at ``speed`` (0 in exact mode)."""
         return 0
@@ -211,6 +215,14 @@ class FloatPolicy:
         to ``R_ROUNDING * magnitude``; over the rate that is the rounding of the time, never more
         than ``DOUBT_LIMIT`` of the time itself."""
         return min(R_ROUNDING * magnitude / -rate, DOUBT_LIMIT * max(abs(when), self.scales["t"]))
+
+    def r_rounding(self, magnitude) -> float:
+        """The rounding of r = u - c t - k h computed from terms of size ``magnitude``
+        (``laws.rolling_magnitude``): ``R_ROUNDING`` of them, the rounding ``doubt`` divides by the
+        rate of r. Unlike ``slack('r', ...)`` it has no floor at the problem's height scale: a
+        small zone low on a tall pile has small terms, and r there is known to far less than a
+        rounding of the pile's heights."""
+        return R_ROUNDING * abs(magnitude)
 
     def place_rounding(self, x, speed, t, r_slope=0.0, r_rounding=0.0) -> float:
         """The rounding of the place x of a point moving at ``speed``, seen at time t: ``R_ROUNDING``

@@ -172,9 +172,15 @@ class RunState:
 
         A tail's trail is written only up to the front of the zone above it: that front has
         rolled over the rest of it since.
+
+        Float mode writes no piece narrower than the rounding of lengths (a sliver a front would
+        meet again and again). Such a piece is not dropped: the ground under it may lie a cliff
+        lower than the trail, and leaving it there would dig a pit the laws never lay. Its start
+        ``(x, h)`` is returned instead, for the boundary's next trail to start from, so that the
+        piece is written with the next one; None otherwise.
         """
         if b.trail is None:
-            return
+            return None
         tx, th, _ = b.trail
         if x < tx:
             above = self.above(b.zone)
@@ -182,10 +188,13 @@ class RunState:
                 top = above.lower.x(t)
                 if top < tx:
                     tx, th = top, b.trail_height(top)
-            if x < tx and not self.policy.same(x, tx, "x"):
+            if x < tx:
+                if self.policy.same(x, tx, "x"):
+                    return tx, th
                 self.ground.assign(x, tx, h, th)
         elif x > tx:
             self.ground.assign(tx, x, th, h)
+        return None
 
     def snap(self, x, marks=None, within=None):
         """Float mode: a place within rounding of one of ``marks`` is put exactly on the nearest,
@@ -216,6 +225,11 @@ class RunState:
             return None, 0
         doubt = self.policy.doubt(laws.rolling_magnitude(self.model, h, t), rate, when)
         return (t if t < when <= t + doubt else when), doubt
+
+    def r_rounding(self, h, t):
+        """The rounding of r = u - c t - k h itself at height h and time t (``policy.r_rounding``; 0
+        in exact mode): the allowance within which ``r_zero`` takes r for 0 now."""
+        return self.policy.r_rounding(laws.rolling_magnitude(self.model, h, t))
 
     def r_slack(self, h, t):
         """The rounding allowance of r = u - c t - k h at height h and time t (0 in exact mode)."""

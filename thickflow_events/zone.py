@@ -31,15 +31,18 @@ __all__ = ["Zone"]
 class Zone:
     """A rolling zone: families ``up`` and ``down``, edges ``lower`` and ``upper``.
 
-    ``split_at`` is the place of the detachment its certificate found, if any.
+    ``split_at`` is the place of the detachment its certificate found, if any, and ``split_speed``
+    the speed of the break whose r reaches 0 there.
     """
 
-    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "doubt", "due", "looked_to", "_bounds")
+    __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "split_speed", "doubt", "due",
+                 "looked_to", "_bounds")
 
     def __init__(self, up, down, lower, upper):
         self.up, self.down = up, down
         self.version = 0
         self.split_at = None
+        self.split_speed = None
         self.doubt = 0
         self.due = None
         self.looked_to = None              # the horizon its last certificate was computed to
@@ -136,7 +139,7 @@ class Zone:
         """``(time, kind)`` of the zone's next interior event (freezing or detachment), or None."""
         lo, hi = self.lower, self.upper
         best = None
-        self.split_at = None
+        self.split_at = self.split_speed = None
         self.doubt = 0
         self.looked_to = limit = self.horizon(state)
         if self.is_spent(state, t):
@@ -150,7 +153,7 @@ class Zone:
             found = self._first_zero(state, t, limit)
             if found is not None and (best is None or found[0] < best[0]):
                 best = (found[0], EventKind.DETACHMENT)
-                self.split_at, self.doubt = found[1], found[2]
+                self.split_at, self.doubt, self.split_speed = found[1], found[2], found[3]
         steady = self.lower.steady_certificate(state, t)
         if steady is not None and (best is None or steady[0] < best[0]):
             best = steady
@@ -164,8 +167,9 @@ class Zone:
         ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (docs/model.md §2).
         A zero reached only when the break meets an edge of the zone does not count. When two
         breaks reach 0 at the same time, the downhill one, then the lower one, is taken.
-        Returns ``(time, x, doubt)`` or None (doubt: the rounding of that time); x is ``("step", x)``
-        when a crossing of a step of h drops r below 0 at once.
+        Returns ``(time, x, doubt, speed)`` or None (doubt: the rounding of that time; speed: that
+        of the break whose r reaches 0); x is ``("step", x)`` when a crossing of a step of h drops
+        r below 0 at once.
 
         Each break carries a lower bound of its zero time (``_bound``): r, less every drop of r at
         a crossing still ahead of it, falling at the fastest rate ahead of it. The bound holds for
@@ -267,7 +271,7 @@ class Zone:
             return None
         hit, _, q, fam, how, doubt = best
         x = fam.x_of(q, hit)
-        return hit, (x if how is None else ("step", x)), doubt
+        return hit, (x if how is None else ("step", x)), doubt, fam.speed
 
     def _rates_ahead(self, m, pol, side, tables):
         """The rates of r along the breaks of one family (side 0: downhill, 1: uphill), by the
@@ -428,8 +432,11 @@ class Zone:
         # Float mode: a place within rounding of a static break is put on it before the split, so
         # that the new tail and the new front stand at one place and neither part keeps a sliver
         # of the other's side (the front would snap onto the break alone, and read the bare ground
-        # between the two as the ground ahead).
-        x = state.snap(x)
+        # between the two as the ground ahead). The place is that of the break whose r reached 0,
+        # known to its own rounding (``split_rounding``), not to that of lengths: a zero put on a
+        # break beyond it reads an r that is not 0 (docs/model.md §3.6).
+        if not pol.exact:
+            x = state.snap(x, within=self.split_rounding(state, x, t))
         qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
         upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
         upper_down = self.down.split(qd, t, state.paths.ended_breaks, pol.slack("x", qd))
@@ -453,6 +460,28 @@ class Zone:
             emitted, more, gone = land_on_ground(state, new, x, t, top, front)
         return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower],
                      gone=gone)
+
+    def split_rounding(self, state, x, t):
+        """Float mode: the rounding of the place x where r reaches 0 at one of the zone's breaks
+        (``policy.place_rounding``): that of a point moving at the break's speed, and no more than
+        the distance over which r, on the steeper of the two sides the split leaves (the new
+        tail's and the new front's), changes by its own rounding."""
+        m = state.model
+        pol = state.policy
+        ro = pol.repose_offset
+        sides = []
+        for fam in (self.up, self.down):
+            q = fam.q_of(x, t)
+            tol = pol.slack("x", q)                  # the breaks ``Family.split`` ends at the split
+            sides.append((fam.index_left(q - tol), fam.index_right(q + tol)))
+        (u_lo, u_hi), (d_lo, d_hi) = sides
+        r_x = max(abs(laws.rolling_slope(m, ro(self.up.offset(u)), ro(self.down.offset(d))))
+                  for u, d in ((u_lo, d_lo), (u_hi, d_hi)))
+        h = self.h_at(m, x, t, u_lo)
+        speed = self.split_speed
+        if speed is None:                            # a place restored from a checkpoint alone
+            speed = max(abs(self.up.speed), abs(self.down.speed))
+        return pol.place_rounding(x, speed, t, r_x, state.r_slack(h, t))
 
     def _freeze(self, state, t):
         """The edges of the zone met: it vanishes, and everything it covered is static (docs/model.md §3.3)."""
