@@ -7,6 +7,7 @@ A unit test beside each one pins the rule that fixed it, with a control that the
 applied where it does not hold.
 """
 
+import types
 from fractions import Fraction as F
 
 import pytest
@@ -16,6 +17,7 @@ from thickflow_events import laws
 from thickflow_events.boundaries import ClimbingStep
 from thickflow_events.events import Regime
 from thickflow_events.policy import FloatPolicy
+from thickflow_events.state import RunState
 from thickflow_events.static import StaticProfile
 from thickflow_events.zone import Zone
 
@@ -571,3 +573,37 @@ def test_a_detachment_is_put_on_a_static_break_only_within_the_rounding_of_its_o
     assert 5e-11 < within < 6e-11
     assert again.state.snap(x, [cliff], within) == x
     assert again.state.snap(cliff + within / 2, [cliff], within) == cliff
+
+
+def test_a_zone_that_freezes_at_once_writes_its_sliver_of_trail_over_the_pit_below_it():
+    """Seed 3300000794, events 182 and 183: the detachment leaves a zone 4.2e-10 wide below the
+    split, across the cliff whose foot (h = 12.51) the step above has just filled to the cliff's
+    top (17.50). The zone is spent and freezes at once; its tail's trail, 2.1e-10 from the cliff,
+    is narrower than the rounding of lengths, and no next trail will start from it. It is written
+    (``RunState.lay_sliver``): the ground there is the fill of the exact run, not the foot of the
+    cliff, a pit 5 deep that a regime-B front met 75 events on with r = 2.5. The run keeps every
+    invariant (``check=True``) to its event cap. A sliver over ground within rounding of it is
+    not written (control)."""
+    scen = fuzzgen.scenario(3300000794, tfe)
+    exact = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
+    exact.run_events(182)
+    fl = fuzzgen.floated(scen)
+    sim = tfe.Simulation(tfe.ThickFlow(*fl["model"]), check=True, **fl["kwargs"])
+    sim.run_events(181)
+    d, e = sim.step(), sim.step()
+    assert d.kind is tfe.EventKind.DETACHMENT and e.kind is tfe.EventKind.ZONE_FROZEN and e.time == d.time
+    g = sim.state.ground
+    cliff = g.breaks_around(e.x)[0]
+    under = cliff + 1e-10
+    fill = float(exact.profiles()[1](F(under)))
+    assert abs(fill - 17.5004333) < 1e-6
+    assert abs(g.value_left(under) - fill) <= sim.policy.slack("r", fill)
+    sim.run_events(400 - 183)                      # check=True raises on any broken invariant
+    assert sim.event_count == 400
+    # control: a sliver over ground that already lies within rounding of it adds no break
+    ground = StaticProfile([(-2.0, 0.0, 0.0), (0.0, 1.0, 1.0)])
+    st = types.SimpleNamespace(policy=sim.policy, ground=ground)
+    RunState.lay_sliver(st, -1.0, 0.5, (-1.0 + 1e-11, 0.5 + 5e-12))
+    assert ground.xs == [-2.0, 0.0]
+    RunState.lay_sliver(st, -1.0, 0.7, (-1.0 + 1e-11, 0.7))
+    assert ground.xs == [-2.0, -1.0, -1.0 + 1e-11, 0.0]

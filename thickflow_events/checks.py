@@ -261,6 +261,7 @@ def check_invariants(sim: Simulation) -> None:
     if seen is not None:
         reach = _reach(sim, seen, edges, moving, t)
         if reach is not None:
+            reach -= tol("x", reach)        # float mode: a place within rounding of it may be under a zone
             _same_ground(h, seen.h, left, reach, f"what it was at t = {seen.time}", t, tol)
     fed, now = sim.inflow_mass(), sim.mass()
     balance = now + sim.outflow() - sim.initial_mass - fed

@@ -177,7 +177,8 @@ class RunState:
         meet again and again). Such a piece is not dropped: the ground under it may lie a cliff
         lower than the trail, and leaving it there would dig a pit the laws never lay. Its start
         ``(x, h)`` is returned instead, for the boundary's next trail to start from, so that the
-        piece is written with the next one; None otherwise.
+        piece is written with the next one (a zone that freezes has no next trail, and writes it
+        as it is); None otherwise.
         """
         if b.trail is None:
             return None
@@ -195,6 +196,19 @@ class RunState:
         elif x > tx:
             self.ground.assign(tx, x, th, h)
         return None
+
+    def lay_sliver(self, x, h, end) -> None:
+        """Float mode: write a sliver of trail from ``(x, h)`` to ``end = (x_end, h_end)``, narrower
+        than the rounding of lengths, that ``commit_trail`` left pending, when no next trail will
+        start from it (its zone froze). It is written only where the ground under it lies beyond
+        the rounding of heights from it: left there, that ground (the foot of a cliff, say) would
+        be a pit the laws never lay. Ground within rounding of it is the sliver already, and
+        gains no break."""
+        pol = self.policy
+        g = self.ground
+        xe, he = end
+        if not (pol.same(g.value_right(x), h, "r") and pol.same(g.value_left(xe), he, "r")):
+            g.assign(x, xe, h, he)
 
     def snap(self, x, marks=None, within=None):
         """Float mode: a place within rounding of one of ``marks`` is put exactly on the nearest,

@@ -494,7 +494,9 @@ class Zone:
         if below is not None:
             state.clip_trail(below.upper, min(self.lower.x0, x))
         for b in (self.lower, self.upper):
-            state.commit_trail(b, x, h, t)
+            pending = state.commit_trail(b, x, h, t)
+            if pending is not None:         # float mode: no next trail will start from a sliver
+                state.lay_sliver(x, h, pending)
         self.up.close_all(t)
         self.down.close_all(t)
         above = state.above(self)
