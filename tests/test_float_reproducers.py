@@ -123,6 +123,26 @@ REPRODUCERS = {
     # under it, a cliff 0.405 lower, as a pit the laws never lay; a front fell into it, and the
     # float run was refused 8 events on (an event before the current time)
     716824144: "a regime-A tail's genuine jump below r_slack; a trail sliver over a cliff",
+    # a front at a cliff emitted a step of h, on which r falls to 0 1.18e-8 before the step meets
+    # the regime-B tail above (exact: a detachment, then the sliver between freezes). In floats
+    # the zero lay within the rounding of time (1.24e-8 at t = 124) of that meeting, and was read
+    # as the tail's own, though the meeting is known to 9.3e-12 and the zero to 6.5e-11; and the
+    # queue took the two as one instant, the tail's event first: the step reached the tail with r
+    # below it at -1.9e-8
+    716722538: "a zero just before a break meets an edge, beyond both their roundings",
+    # the same 3.3e-7 before the meeting at t = 272,255 (time's rounding 2.7e-5; the meeting is
+    # known to 5.3e-9, the zero to 6.8e-11)
+    1805000555: "a zero just before a break meets an edge, beyond both their roundings (late)",
+    # a slow regime-B front (-3.96e-6) reached the closed wall 1.78e-8 after the downhill break
+    # that reaches it at the same instant in exact arithmetic (within the rounding of time, one
+    # event at the front's later time); the wall reflected the break 1.78e-8 late, which put the
+    # reflected uphill break v_u / v = 1000 times farther off than the downhill one (3.6e-8). On
+    # its way round the cell it met a regime-B tail where r_x = -328: r- = -1.5e-8 (five times
+    # r's rounding), a detachment just before the tail met a break, and the float run was refused
+    # (a retreating front with r_x < 0). And a front read one ground slope a rounding (2.9e-10,
+    # off two heights) differently from a reading that had given a deficit: a new uphill break
+    # 1.5e-11 of itself off the one emitted, 43 events exact runs do not have
+    3100000134: "a slow front reaches a wall as a break does; a deficit within its slope's rounding",
     # refused on the engine before the rules above (an event before the current time, a
     # regime-B tail or front speed out of its range, r < 0 arriving at a front, 1,700 float
     # events for 400), complete with them together: no one rule alone brings any of them back
@@ -607,3 +627,117 @@ def test_a_zone_that_freezes_at_once_writes_its_sliver_of_trail_over_the_pit_bel
     assert ground.xs == [-2.0, 0.0]
     RunState.lay_sliver(st, -1.0, 0.7, (-1.0 + 1e-11, 0.7))
     assert ground.xs == [-2.0, -1.0, -1.0 + 1e-11, 0.0]
+
+
+def test_a_zero_before_a_break_meets_an_edge_beyond_the_rounding_of_both_is_a_detachment():
+    """Seed 716722538's step of h, just emitted by a front at a cliff: r = 9.9e-7 falls at -1.64 to
+    0 at t = 123.974244666 (its doubt: 6.5e-11), 1.18e-8 before the step, climbing at 0.75, meets
+    the regime-B tail above, at -7.5. Their gap is known to 1e-12 of the length scale, so the
+    meeting time to 9.3e-12 (``meeting_doubt``): the zero is a detachment, as in exact arithmetic.
+    Within the rounding of time (1.24e-8) it was the tail's own zero (control, the default); and a
+    zero within the rounding of the meeting and of r is still the edge's (control). Seed
+    1805000555's step does the same 3.3e-7 before its meeting, late in a run (t = 272,255, where
+    the rounding of time is 2.7e-5)."""
+    pol = FloatPolicy(slope=1.2, speed=8.25).for_run(length=76.86796684118674, time=3.666666666666667,
+                                                     height=121.66990777)
+    t, r, end, size = 123.97424406367338, 9.901487345587157e-07, 123.97424467808426, 107.11826722808266
+    pieces = [(-1.6430170951795793, None, None)]
+    meeting = pol.meeting_doubt(-67.61433047755034, 0.75 + 7.500004108297703, end)
+    assert 9e-12 < meeting < 1e-11 and end - 123.97424466631395 < pol.slack("t", end)
+    found = Zone._zero_along(pol, t, r, pieces, end, None, size, meeting)
+    assert found is not None and found[1] is None
+    assert abs(found[0] - 123.97424466631395) <= 1e-14 * end            # the exact zero
+    assert Zone._zero_along(pol, t, r, pieces, end, None, size) is None  # the rounding of time
+    late = 1.6430170951795793 * (end - 3e-11 - t)                      # a zero 3e-11 before the meeting
+    assert Zone._zero_along(pol, t, late, pieces, end, None, size, meeting) is None
+    # seed 1805000555: the step crosses a downhill break 1.3e-4 before its zero
+    pol = FloatPolicy(slope=1 / 300, speed=0.5166666666666667).for_run(
+        length=2762.6050995024875, time=55800.00000000001, height=12.133823640833333)
+    t, r, end, size = 272253.1446798266, 0.6667063285608936, 272255.59642672, 22.14687373422653
+    pieces = [(-0.27192821165817765, 272255.5962927299, -2.2737367544323206e-13),
+              (-0.3263141765704583, None, None)]
+    meeting = pol.meeting_doubt(-1669.1857446637878, 0.5 + 0.01666666675179254, end)
+    assert 5e-9 < meeting < 6e-9 and 3e-7 < end - 272255.5964263928 < pol.slack("t", end)
+    found = Zone._zero_along(pol, t, r, pieces, end, None, size, meeting)
+    assert found is not None and abs(found[0] - 272255.5964263928) <= 1e-14 * end
+    assert Zone._zero_along(pol, t, r, pieces, end, None, size) is None
+    # exact mode: a zero before the meeting, however close, is a detachment; one at it is not
+    exact = tfe.ThickFlow(F(15, 2), F(3, 4), F(6, 5)).policy
+    assert exact.meeting_doubt(F(-67), F(33, 4), F(124)) == 0
+    one = [(F(-1), None, None)]
+    assert Zone._zero_along(exact, F(0), F(1), one, F(1) + F(1, 10**20), None, 0, 0)[0] == 1
+    assert Zone._zero_along(exact, F(0), F(1), one, F(1), None, 0, 0) is None
+
+
+def test_a_detachment_before_its_break_meets_the_tail_comes_before_that_meeting():
+    """Seed 716722538's event 46: the detachment precedes the step's meeting with the tail by
+    1.18e-8, less than the rounding of time (1.24e-8) within which the queue takes events for one
+    instant, and by rank (the tail's event first). The zone's certificate knows better
+    (``Zone.precedes``: the meeting less its rounding): the detachment comes first, the sliver
+    above it freezes next, and the float run follows the exact one kind for kind (control: the
+    tail's meeting lies within the rounding of time of the detachment). Seed 1805000555 does the
+    same at its events 133 and 134."""
+    sim = _float_run_of(716722538, 45)
+    z = sim.state.zones[0]
+    tail = z.upper
+    assert z.split_at is not None and z.due < z.precedes <= tail.due
+    assert tail.due - z.due < sim.policy.slack("t", z.due)
+    exact, _ = _kind_for_kind(716722538, 120)
+    assert exact[45].kind is tfe.EventKind.DETACHMENT and exact[46].kind is tfe.EventKind.ZONE_FROZEN
+    exact, _ = _kind_for_kind(1805000555, 140)
+    assert exact[132].kind is tfe.EventKind.DETACHMENT and exact[133].kind is tfe.EventKind.ZONE_FROZEN
+
+
+def test_a_slow_front_reaching_a_wall_as_a_break_does_is_one_event_at_the_breaks_time():
+    """Seed 3100000134's 99th event: a regime-B front moving at -3.96e-6 reaches the closed wall
+    at -0.1875 as a downhill break (at -v = -0.002) reaches the front, one instant in exact
+    arithmetic (t = 467.9169570061219). In floats the break reaches the front 7e-14 from the
+    wall, within the rounding of the front's place there (2.3e-12), and its own arrival would come
+    1.78e-8 later (within the rounding of time): one event, the front's arrival, now at the
+    break's time, so that the wall reflects the break on time. A front 1e-9 from the wall when
+    the break reaches it (400 times its rounding) is not there yet (control)."""
+    scen = fuzzgen.scenario(3100000134, tfe)
+    sims = [tfe.Simulation(tfe.ThickFlow(*s["model"]), **s["kwargs"]) for s in (scen, fuzzgen.floated(scen))]
+    for sim in sims:
+        sim.run_events(98)
+    exact, approx = sims
+    front = approx.state.zones[0].lower
+    assert front.regime is Regime.B and -4e-6 < front.speed < -3.9e-6
+    pol, at = approx.policy, approx.state.far.at
+    late = 467.916957023958                           # the front's own arrival, in floats
+    (te, ke, _), (tf, kf, _) = exact.scheduled()[0], approx.scheduled()[0]
+    assert ke is kf is tfe.EventKind.FRONT_AT_CLOSED_WALL
+    assert abs(tf - float(te)) <= 1e-9 < late - float(te) < pol.slack("t", late)
+    within = pol.place_rounding(at, front.speed, tf)
+    assert 5e-14 < front.x(tf) - at < 1e-13 < within < 3e-12
+    e, f = exact.step(), approx.step()
+    assert abs(f.time - float(e.time)) <= 1e-9
+    e, f = exact.step(), approx.step()              # the break's reflection, on time
+    assert e.kind is f.kind is tfe.EventKind.DOWNHILL_AT_CLOSED_WALL
+    assert abs(f.time - float(e.time)) <= 1e-9
+    assert exact.policy.place_rounding(F(-3, 16), F(-1, 10**6), F(468)) == 0
+
+
+def test_a_deficit_within_the_rounding_of_its_ground_slope_is_the_one_emitted():
+    """Seed 3100000134's 76th event: a regime-B front reads a ground slope g' = 0.384845 off two
+    heights (known to 2.95e-10) and, at s = -0.0019965, emits D = 9.459043576778e-4, where it
+    emitted 9.459043576629e-4 (the same in exact arithmetic: the loop front -> wall -> front
+    carried a reading of the same slope 1.3e-11 off at event 60). They differ by 1.6e-11 of
+    themselves, beyond OFFSET_RELATIVE, but within the deficit's rounding from g' (2.9e-13,
+    ``laws.front_deficit_rounding``): no new uphill break, and the float run follows the exact
+    one kind for kind through 400 events. A deficit 1e-9 of itself off is a new one (control);
+    a slope a law gave has no rounding, and exact mode none at all."""
+    m = tfe.ThickFlow(0.002, 2.0, 4 / 3)
+    pol = m.policy.for_run(length=2.25225, time=1126.125, height=3.0)
+    s, g_rounding = -0.0019965424387597876, 2.9518046902232606e-10
+    new, old = 0.0009459043576778316, 0.0009459043576628776
+    rounding = laws.front_deficit_rounding(m, s, g_rounding)
+    assert 2.5e-13 < rounding < 3.5e-13
+    assert not pol.same_offset(new, old)
+    assert pol.same_offset(new, old, rounding)
+    assert not pol.same_offset(old * (1 + 1e-9), old, rounding)
+    assert laws.front_deficit_rounding(m, s, 0.0) == 0
+    ex = tfe.ThickFlow(F(1, 500), F(2), F(4, 3))
+    assert laws.front_deficit_rounding(ex, F(-1, 500), 0) == 0
+    assert not ex.policy.same_offset(F(1, 1000), F(1, 1000) + F(1, 10**30), 0)
+    _kind_for_kind(3100000134, 400)

@@ -83,11 +83,13 @@ def _arrival(boundary, state, t, family, q, kind):
     return None if when is None else (when, kind)
 
 
-def _emit_uphill(state, z, t, x, h, deficit, continuous):
+def _emit_uphill(state, z, t, x, h, deficit, continuous, rounding=0):
     """A lower edge at x emits into its zone the uphill segment through height h with this deficit.
 
     ``continuous``: h is continuous at this edge (a front), so a slope within rounding of the one
     already emitted is the same segment; a far boundary may emit a step of h at an unchanged slope.
+    ``rounding``: the deficit's own rounding (a law's of a slope read off two heights, 0 in exact
+    mode), within which it is the one already emitted.
     Returns ``(emitted, touched)``: the slope when it is a new one (a new uphill break), else None,
     and the upper edge when that break is the only one (its certificate then changes).
     """
@@ -100,7 +102,7 @@ def _emit_uphill(state, z, t, x, h, deficit, continuous):
         q = up.lowest                     # the lowest break stands on the edge, within rounding: the
         #                                   segment below it has no width, and the new one replaces it
     value = laws.uphill_invariant(m, h, t)
-    if pol.same_offset(deficit, up.offset(0)) and (continuous or pol.same(up.value(0, q), value, "r")):
+    if pol.same_offset(deficit, up.offset(0), rounding) and (continuous or pol.same(up.value(0, q), value, "r")):
         return None, []                   # the same segment, within rounding in float mode
     if not up.emit_lower(q, slope, value, t, x, deficit):
         return None, []
@@ -232,6 +234,9 @@ class Boundary:
     path_kind = ""
     #: its regime (fronts and tails only)
     regime = None
+    #: (float mode) a time its queued event comes before, whatever the rounding of time: a zone's
+    #: detachment only (``Zone.precedes``)
+    precedes = None
     #: whether its zone can reach a steady state against it (the open edge)
     has_steady_state = False
     #: whether, as a lower edge, it can reach the inflow wall while the wall pours: it lays static
@@ -408,7 +413,7 @@ class Front(Boundary):
                 self.anchor(x, t, z.upper.speed)        # nothing rolls: the zone freezes now
                 self.trail = (x, h, z.up.slope(0))
                 return None, touched
-        g_val, g_slope, _, _ = state.static_ahead(below, x)
+        g_val, g_slope, _, g_rounding = state.static_ahead(below, x)
         self.regime = laws.front_regime_on_ground(m, self.regime, g_slope)
         s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
@@ -438,7 +443,7 @@ class Front(Boundary):
         self.ahead = g_slope
         self.trail = None
         emitted, more = _emit_uphill(state, z, t, x, g_val, laws.front_emitted_deficit(m, s, g_slope),
-                                     continuous)
+                                     continuous, laws.front_deficit_rounding(m, s, g_rounding))
         return emitted, touched + more
 
     def cliff_top(self, state, t, x):
@@ -511,7 +516,17 @@ class Front(Boundary):
             if z.down.breaks:
                 when = _meet(self, t, z.down.lowest, z.down, pol)
                 if when is not None:
-                    best = _earlier(best, (when, K.DOWNHILL_AT_FRONT), pol)
+                    if best is not None and abs(self.x(when) - far.at) <= pol.place_rounding(
+                            far.at, self.speed, when):
+                        # the break reaches the front where it stands within the rounding of its
+                        # own place (``place_rounding``) of the far boundary: one event, the front's
+                        # arrival, at the break's time. A slow front's own arrival time is known
+                        # only to that rounding over its speed; had it come later, the boundary
+                        # would reflect the break that much late, and a reflected uphill break
+                        # moves v_u / v times as far as the downhill one in that time
+                        best = (when, far.arrival_kind)
+                    else:
+                        best = _earlier(best, (when, K.DOWNHILL_AT_FRONT), pol)
             if self.regime is Regime.RETREAT and z.up.breaks and self.speed > z.up.speed:
                 when = _meet(self, t, z.up.lowest, z.up, pol)
                 if when is not None:
@@ -1080,6 +1095,8 @@ class InflowSchedule:
     """The pouring schedule r0(t): it owns the events at its breakpoints (docs/model.md §3.1, §3.3)."""
 
     __slots__ = ("version", "doubt", "done", "at", "due")
+
+    precedes = None                          # see ``Boundary.precedes``
 
     def __init__(self, done):
         self.version = 0

@@ -54,6 +54,7 @@ __all__ = [
     "closed_wall_height",
     "edge_flux",
     "front_emitted_deficit",
+    "front_deficit_rounding",
     "wall_emitted_excess",
     "front_regime_B_speed_from_excess",
     "speed_ratio",
@@ -287,6 +288,14 @@ def rolling_rate_on_uphill(model, excess):
 def front_emitted_deficit(model, s, g_slope):
     """``theta_f - h_x`` for the slope an advancing front emits: ``-s (theta_f - g') / (v_u - s)`` (docs/model.md §3.2)."""
     return -s * (model.theta_f - g_slope) / (model.v_u - s)
+
+
+def front_deficit_rounding(model, s, g_rounding):
+    """The rounding of ``front_emitted_deficit`` when the static slope g' is known to ``g_rounding``
+    (read off two heights, ``policy.slope_rounding``): ``|s| g_rounding / (v_u - s)``. It bounds the
+    change of the deficit with g' at the front's speed s in regime A (s = -v) and in regime B too,
+    where s itself follows g' (docs/model.md §3.2). 0 when the slope is a law's (0 in exact mode)."""
+    return -s * g_rounding / (model.v_u - s) if g_rounding else g_rounding
 
 
 def wall_emitted_excess(model, deficit, dr0_dt):

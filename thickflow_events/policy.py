@@ -133,7 +133,7 @@ class ExactPolicy:
         """``a == b``."""
         return a == b
 
-    def same_offset(self, a, b) -> bool:
+    def same_offset(self, a, b, rounding=0) -> bool:
         """``a == b``."""
         return a == b
 
@@ -256,10 +256,13 @@ class FloatPolicy:
         """True when two slopes differ by a few ulps only (the same emission, not a new break)."""
         return abs(a - b) <= SLOPE_ROUNDING * (abs(a) + self.scales["slope"])
 
-    def same_offset(self, a, b) -> bool:
+    def same_offset(self, a, b, rounding=0.0) -> bool:
         """True when two offsets from the repose slope (deficits or excesses) differ by a few ulps of
-        themselves only: the same emission. Late in a run they are tiny, and so is their rounding."""
-        return abs(a - b) <= OFFSET_RELATIVE * max(abs(a), abs(b)) + OFFSET_ROUNDING * self.scales["slope"]
+        themselves only: the same emission. Late in a run they are tiny, and so is their rounding.
+        ``rounding``: the offset's own rounding when a law computed it from a slope read off two
+        heights (``laws.front_deficit_rounding``), which two readings of one slope may differ by."""
+        return abs(a - b) <= (OFFSET_RELATIVE * max(abs(a), abs(b)) + OFFSET_ROUNDING * self.scales["slope"]
+                              + rounding)
 
     def repose_offset(self, value):
         """An offset as the laws read it: 0 when it is 0 but for its rounding (``REPOSE_ROUNDING``

@@ -32,11 +32,12 @@ class Zone:
     """A rolling zone: families ``up`` and ``down``, edges ``lower`` and ``upper``.
 
     ``split_at`` is the place of the detachment its certificate found, if any, and ``split_speed``
-    the speed of the break whose r reaches 0 there.
+    the speed of the break whose r reaches 0 there; ``precedes`` (float mode) the time, the break's
+    meeting with an edge of the zone less its rounding, that the detachment comes before.
     """
 
     __slots__ = ("up", "down", "lower", "upper", "version", "split_at", "split_speed", "doubt", "due",
-                 "looked_to", "_bounds")
+                 "precedes", "looked_to", "_bounds")
 
     def __init__(self, up, down, lower, upper):
         self.up, self.down = up, down
@@ -44,6 +45,7 @@ class Zone:
         self.split_at = None
         self.split_speed = None
         self.doubt = 0
+        self.precedes = None
         self.due = None
         self.looked_to = None              # the horizon its last certificate was computed to
         self._bounds = ({}, {})            # the bound of each break's zero time: downhill, uphill
@@ -139,7 +141,7 @@ class Zone:
         """``(time, kind)`` of the zone's next interior event (freezing or detachment), or None."""
         lo, hi = self.lower, self.upper
         best = None
-        self.split_at = self.split_speed = None
+        self.split_at = self.split_speed = self.precedes = None
         self.doubt = 0
         self.looked_to = limit = self.horizon(state)
         if self.is_spent(state, t):
@@ -153,10 +155,11 @@ class Zone:
             found = self._first_zero(state, t, limit)
             if found is not None and (best is None or found[0] < best[0]):
                 best = (found[0], EventKind.DETACHMENT)
-                self.split_at, self.doubt, self.split_speed = found[1], found[2], found[3]
+                self.split_at, self.doubt, self.split_speed, self.precedes = found[1:]
         steady = self.lower.steady_certificate(state, t)
         if steady is not None and (best is None or steady[0] < best[0]):
             best = steady
+            self.precedes = None
         return best
 
     def _first_zero(self, state, t, limit=None):
@@ -167,9 +170,11 @@ class Zone:
         ``v_u (h_x - theta_f)``, at an uphill break at ``(v + v_u)(R_x - k theta_f)`` (docs/model.md §2).
         A zero reached only when the break meets an edge of the zone does not count. When two
         breaks reach 0 at the same time, the downhill one, then the lower one, is taken.
-        Returns ``(time, x, doubt, speed)`` or None (doubt: the rounding of that time; speed: that
-        of the break whose r reaches 0); x is ``("step", x)`` when a crossing of a step of h drops
-        r below 0 at once.
+        Returns ``(time, x, doubt, speed, precedes)`` or None (doubt: the rounding of that time;
+        speed: that of the break whose r reaches 0; precedes: in float mode, when r falls to 0 before
+        the break meets an edge of the zone, that meeting time less its rounding, which the zero
+        precedes, else None); x is ``("step", x)`` when a crossing of a step of h drops r below 0
+        at once.
 
         Each break carries a lower bound of its zero time (``_bound``): r, less every drop of r at
         a crossing still ahead of it, falling at the fastest rate ahead of it. The bound holds for
@@ -209,14 +214,15 @@ class Zone:
             from_hi = speed - hi_s if hi_s < speed else None
             for n, (q, x) in enumerate(zip(fam.breaks, xs)):
                 # when the break meets an edge that comes toward it (None: never)
+                closing = None
                 if from_lo is not None:
-                    end = t + (x - xl) / from_lo
+                    end, closing = t + (x - xl) / from_lo, from_lo
                     if from_hi is not None:
                         when = t + (xh - x) / from_hi
                         if when < end:
-                            end = when
+                            end, closing = when, from_hi
                 elif from_hi is not None:
-                    end = t + (xh - x) / from_hi
+                    end, closing = t + (xh - x) / from_hi, from_hi
                 else:
                     end = None
                 if end is not None and end <= t:
@@ -240,14 +246,14 @@ class Zone:
                     low = self._bound(pol, t, r + table[3][k], table[2][k], magnitude)
                 new[q] = low
                 if low is not None and (end is None or low < end) and (limit is None or low <= limit):
-                    candidates.append((low, order + n, end, fam, q))
+                    candidates.append((low, order + n, end, fam, q, closing))
         self._bounds = (new_d, new_u)
         if not candidates:
             return None
         candidates.sort(key=lambda c: c[0])
         best = None
         gap = up.speed - down.speed                           # closing speed v_u + v
-        for low, order, end, fam, q in candidates:
+        for low, order, end, fam, q, closing in candidates:
             bound = best[0] if best is not None else limit
             if bound is not None and low > bound:
                 break
@@ -263,15 +269,18 @@ class Zone:
                 x = ux[n]
                 pieces = ((rate[k], t + (dx[k] - x) / gap if k < nd else None,
                            jump[k] if k < nd else None) for k in range(n0, nd + 1))
-            found = self._zero_along(pol, t, r, pieces, end, bound, magnitude)
+            # the rounding of the time the break meets an edge: that of their gap over their closing speed
+            end_doubt = pol.meeting_doubt(x, closing, end) if end is not None else 0
+            found = self._zero_along(pol, t, r, pieces, end, bound, magnitude, end_doubt)
             if found is not None and (best is None or found[0] < best[0]
                                       or (found[0] == best[0] and order < best[1])):
-                best = (found[0], order, q, fam, found[1], found[2])
+                best = (found[0], order, q, fam, found[1], found[2], end, end_doubt)
         if best is None:
             return None
-        hit, _, q, fam, how, doubt = best
+        hit, _, q, fam, how, doubt, end, end_doubt = best
         x = fam.x_of(q, hit)
-        return hit, (x if how is None else ("step", x)), doubt, fam.speed
+        precedes = end - end_doubt if how is None and end is not None and slack else None
+        return hit, (x if how is None else ("step", x)), doubt, fam.speed, precedes
 
     def _rates_ahead(self, m, pol, side, tables):
         """The rates of r along the breaks of one family (side 0: downhill, 1: uphill), by the
@@ -353,7 +362,7 @@ class Zone:
         return low - (pol.slack("t", low) + pol.doubt(magnitude, fall, low))
 
     @staticmethod
-    def _zero_along(pol, t, r, pieces, end, bound, magnitude):
+    def _zero_along(pol, t, r, pieces, end, bound, magnitude, end_doubt=None):
         """Follow r along one break from time t; return (time, how) of its first zero, or None.
 
         ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
@@ -362,7 +371,9 @@ class Zone:
         already found elsewhere (a zero after it does not count). ``how`` is None, or "step" when a
         crossing drops r below 0 at once.
         In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
-        size ``magnitude``, over the rate at which r falls) is the edge's own zero, not a detachment;
+        size ``magnitude``, over the rate at which r falls, plus ``end_doubt``, the rounding of the
+        time the break meets the edge: ``policy.meeting_doubt``, by default that of times) is the
+        edge's own zero, not a detachment;
         and r that falls from above that rounding to within it at a crossing, and does not rise
         after it, reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or
         falls); r within its rounding of 0 all along has not fallen to 0.
@@ -373,9 +384,11 @@ class Zone:
         """
         tc = t
         grazed = None                 # float: the doubt of a zero r fell to within rounding at tc
+        if end is not None and end_doubt is None:
+            end_doubt = pol.slack("t", end)
         for rate, nxt, jump in pieces:
             if grazed is not None:
-                if not rate > 0 and (end is None or tc < end - pol.slack("t", end) - grazed):
+                if not rate > 0 and (end is None or tc < end - end_doubt - grazed):
                     return tc, None, grazed       # tc <= bound: a crossing past it returned above
                 grazed = None
             crossing = nxt is not None and (end is None or nxt < end)
@@ -387,7 +400,7 @@ class Zone:
                 hit = tc
             doubt = pol.doubt(magnitude, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
-                    end is None or hit < end - pol.slack("t", end) - doubt):
+                    end is None or hit < end - end_doubt - doubt):
                 if (not crossing and end is not None and not pol.exact
                         and pol.cancelled(r + rate * (end - tc), magnitude)):
                     return None           # r stays within its rounding of 0 until the edge meets it
