@@ -1,5 +1,6 @@
 """QuadraticSurd: exact arithmetic and order in Q(sqrt(d)), checked against 60-digit decimals."""
 
+import math
 from decimal import Decimal, getcontext
 from fractions import Fraction as F
 
@@ -7,6 +8,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 import thickflow_events as tfe
+from thickflow_events import surd
 from thickflow_events.surd import QuadraticSurd
 
 getcontext().prec = 60
@@ -115,3 +117,82 @@ def test_the_float_of_a_surd_whose_terms_cancel_keeps_its_precision(scale):
     assert abs(Decimal(float(x)) - true) <= abs(true) * Decimal(2) ** -52
     naive = float(a) - float(-b) * 2 ** 0.5
     assert abs(Decimal(naive) - true) > abs(true) * Decimal(2) ** -40, "the case is not one that cancels"
+
+
+# --- the sign read off floats first --------------------------------------------------------------
+
+def _exact_sign(a, c, b, e, d):
+    """The sign of (a - c) + (b - e) sqrt(d), in rationals alone (squares compared)."""
+    p, q = a - c, b - e
+    if p >= 0 and q >= 0:
+        return (p > 0 or q > 0) - 0
+    if p <= 0 and q <= 0:
+        return -1 if (p < 0 or q < 0) else 0
+    return (1 if p > 0 else -1) if p * p > q * q * d else (1 if q > 0 else -1)
+
+
+def _convergents(d, n):
+    """The first n continued-fraction convergents p/q of sqrt(d) (d a non-square integer):
+    rationals as close to sqrt(d) as their size allows, the hardest signs there are."""
+    a0 = int(math.isqrt(d))
+    m, den, a = 0, 1, a0
+    p0, p1, q0, q1 = 1, a0, 0, 1
+    out = [F(p1, q1)]
+    while len(out) < n:
+        m = den * a - m
+        den = (d - m * m) // den
+        a = (a0 + m) // den
+        p0, p1, q0, q1 = p1, a * p1 + p0, q1, a * q1 + q0
+        out.append(F(p1, q1))
+    return out
+
+
+big = st.builds(lambda n, k, s: F(n, k) * F(10) ** s, st.integers(-10**40, 10**40),
+                st.integers(1, 10**40), st.integers(-320, 320))
+
+
+@given(big, big, big, big, st.sampled_from([F(2), F(3), F(7, 3), F(10**15 + 37), F(1, 5)]))
+def test_the_sign_read_off_floats_is_the_exact_one_or_none(a, c, b, e, d):
+    """Over rationals of 40 digits from 1e-360 to 1e360 (beyond floats both ways), the sign read
+    off floats is the exact one whenever it gives one."""
+    sign = surd._float_sign(a, c, b, e, d)
+    assert sign == 0 or sign == _exact_sign(a, c, b, e, d)
+
+
+@pytest.mark.parametrize("d", [2, 3, 5, 7, 11, 13, 1000003])
+def test_near_cancellation_is_left_to_rationals_and_the_order_stays_exact(d):
+    """Along the convergents p/q of sqrt(d), p/q - sqrt(d) shrinks to far below the rounding of
+    floats: there the floats give no sign, the rationals do, and every comparison is exact.
+    Control: floats alone tie or give the wrong order for many of them."""
+    root = QuadraticSurd.root(F(d))
+    wrong = 0
+    for x in _convergents(d, 40):
+        exact = _exact_sign(x, 0, F(0), root.b, root.d)
+        assert exact != 0
+        sign = surd._float_sign(x, 0, F(0), root.b, root.d)
+        assert sign in (0, exact)
+        assert (x > root) == (exact > 0) and (x < root) == (exact < 0)
+        assert (root - x > 0) == (exact < 0) and (QuadraticSurd(x, F(1), root.d) > root + x) is False
+        fa, fb = float(x), float(root.b) * math.sqrt(float(root.d))
+        if (fa > fb) - (fa < fb) != exact:            # floats alone: a tie or the wrong order
+            wrong += 1
+            assert sign == 0
+    assert wrong > 10
+
+
+def test_the_sign_read_off_floats_leaves_exact_runs_as_they_were():
+    """An exact run in Q(sqrt(d)) (a zone born by a ramp from 0) gives the same events to the
+    last digit with the float reading of signs as with rationals alone (control: the run is in
+    Q(sqrt(d)), so its comparisons went through it)."""
+    def run(fast):
+        old = surd._float_sign
+        if not fast:
+            surd._float_sign = lambda *args: 0
+        try:
+            sim = tfe.Simulation(tfe.ThickFlow(F(1), F(1), F(10)), inflow=[(0, 0), (F(1, 2), 1), (4, F(1, 3)), (6, 0)])
+            return [(e.kind, e.time, e.x) for e in (sim.step() for _ in range(60)) if e is not None]
+        finally:
+            surd._float_sign = old
+    fast, slow = run(True), run(False)
+    assert any(isinstance(t, QuadraticSurd) for _, t, _ in fast)
+    assert fast == slow

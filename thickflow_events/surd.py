@@ -30,6 +30,53 @@ _SMALL_PRIMES = [p for p in range(2, 1000) if all(p % q for q in range(2, int(p 
 
 _TEXT = re.compile(r"^\s*(\S+)\s*([+-])\s*(\S+)\*sqrt\((\S+)\)\s*$")
 
+#: The sign of ``a + b sqrt(d)`` is first read off floats: each of a, b, d converts with a relative
+#: error of at most 2^-52, sqrt(d) of 2^-51, so the float sum is within 8 * 2^-52 (< 2e-15) of the
+#: larger of its terms from the exact value. A sum farther than ``SIGN_MARGIN`` of its terms from 0
+#: has the exact sign; nearer, the sign is decided in rationals. The margin is 50 times that error.
+SIGN_MARGIN = 1e-13
+#: floats of a part in this range (or exactly 0) keep that relative error: no overflow, no
+#: underflow to subnormals, whose relative error is larger
+_NORMAL_RANGE = (1e-280, 1e280)
+
+
+def _normal(x):
+    """float(x) for a rational x, when it keeps a relative error of 2^-52 (x is 0, or its float
+    lies in ``_NORMAL_RANGE``); None otherwise."""
+    try:
+        f = float(x)
+    except OverflowError:
+        return None
+    size = abs(f)
+    if _NORMAL_RANGE[0] < size < _NORMAL_RANGE[1]:
+        return f
+    return f if size == 0 and x == 0 else None
+
+
+def _float_sign(a, c, b, e, d) -> int:
+    """The sign of ``(a - c) + (b - e) sqrt(d)`` for rationals a, c, b, e and d > 0, when floats
+    decide it for certain (``SIGN_MARGIN``); 0 when they do not (the terms cancel too closely, or
+    a part lies beyond the range of floats), and the caller decides it in rationals.
+
+    >>> from fractions import Fraction as F
+    >>> _float_sign(F(3), 0, F(-2), 0, F(2)), _float_sign(F(1), F(2), F(1), 0, F(2))
+    (1, 1)
+    >>> _float_sign(F(577, 408), 0, F(-1), 0, F(2))      # 577/408 - sqrt(2) = 2.1e-6
+    1
+    >>> _float_sign(F(1607521, 1136689), 0, F(-1), 0, F(2))  # 2.7e-13 of its terms: rationals decide
+    0
+    >>> _float_sign(F(10) ** 400, 0, F(-1), 0, F(2))          # beyond floats: rationals decide
+    0
+    """
+    fa, fc, fb, fe, fd = _normal(a), _normal(c), _normal(b), _normal(e), _normal(d)
+    if fa is None or fc is None or fb is None or fe is None or fd is None:
+        return 0
+    root = math.sqrt(fd)
+    total = (fa - fc) + (fb - fe) * root
+    if abs(total) > SIGN_MARGIN * (abs(fa) + abs(fc) + (abs(fb) + abs(fe)) * root):
+        return 1 if total > 0 else -1
+    return 0
+
 
 class QuadraticSurd:
     """The exact number ``a + b sqrt(d)`` (b != 0, d > 0 not a square of a rational).
@@ -299,6 +346,9 @@ class QuadraticSurd:
             return 1
         if a <= 0 and b < 0:
             return -1
+        sign = _float_sign(a, 0, b, 0, self.d)
+        if sign:
+            return sign
         return (1 if a > 0 else -1) if a * a > b * b * self.d else (1 if b > 0 else -1)
 
     def _cmp(self, other):
@@ -311,6 +361,9 @@ class QuadraticSurd:
             return (x > other) - (x < other)
         if p[1] == self.b:
             return (self.a > p[0]) - (self.a < p[0])
+        sign = _float_sign(self.a, p[0], self.b, p[1], self.d)
+        if sign:
+            return sign
         return QuadraticSurd(self.a - p[0], self.b - p[1], self.d)._sign()
 
     def __lt__(self, other):
