@@ -159,6 +159,14 @@ def test_the_sign_read_off_floats_is_the_exact_one_or_none(a, c, b, e, d):
     assert sign == 0 or sign == _exact_sign(a, c, b, e, d)
 
 
+@given(big, big, big, big, st.sampled_from([F(2), F(3), F(7, 3), F(10**15 + 37), F(1, 5)]))
+def test_the_sign_in_integers_is_the_one_in_rationals(a, c, b, e, d):
+    """The fallback compares squares in integers, without reducing: the sign of rational arithmetic."""
+    if b != e:
+        assert surd._exact_sign(a, c, b, e, d) == _exact_sign(a, c, b, e, d)
+    assert surd._exact_sign(a, 0, b, 0, d) == _exact_sign(a, 0, b, 0, d) or b == 0
+
+
 @pytest.mark.parametrize("d", [2, 3, 5, 7, 11, 13, 1000003])
 def test_near_cancellation_is_left_to_rationals_and_the_order_stays_exact(d):
     """Along the convergents p/q of sqrt(d), p/q - sqrt(d) shrinks to far below the rounding of

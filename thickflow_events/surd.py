@@ -78,6 +78,28 @@ def _float_sign(a, c, b, e, d) -> int:
     return 0
 
 
+def _exact_sign(a, c, b, e, d) -> int:
+    """The sign of ``(a - c) + (b - e) sqrt(d)`` (not 0: sqrt(d) is irrational and b != e), in
+    integers: the differences over the products of their denominators, and their squares compared,
+    without the reductions rational arithmetic would make.
+
+    >>> from fractions import Fraction as F
+    >>> _exact_sign(F(1607521, 1136689), 0, F(-1), 0, F(2)), _exact_sign(F(1), F(2), F(1, 3), 0, F(8))
+    (-1, -1)
+    """
+    pn = a.numerator * c.denominator - c.numerator * a.denominator if c else a.numerator
+    pd = a.denominator * c.denominator if c else a.denominator
+    qn = b.numerator * e.denominator - e.numerator * b.denominator if e else b.numerator
+    qd = b.denominator * e.denominator if e else b.denominator
+    if pn >= 0 and qn >= 0:
+        return 1 if pn or qn else 0
+    if pn <= 0 and qn <= 0:
+        return -1
+    if pn * pn * qd * qd * d.denominator > qn * qn * d.numerator * pd * pd:
+        return 1 if pn > 0 else -1
+    return 1 if qn > 0 else -1
+
+
 class QuadraticSurd:
     """The exact number ``a + b sqrt(d)`` (b != 0, d > 0 not a square of a rational).
 
@@ -349,7 +371,7 @@ class QuadraticSurd:
         sign = _float_sign(a, 0, b, 0, self.d)
         if sign:
             return sign
-        return (1 if a > 0 else -1) if a * a > b * b * self.d else (1 if b > 0 else -1)
+        return _exact_sign(a, 0, b, 0, self.d)
 
     def _cmp(self, other):
         """The sign of self - other, or NotImplemented."""
@@ -364,7 +386,7 @@ class QuadraticSurd:
         sign = _float_sign(self.a, p[0], self.b, p[1], self.d)
         if sign:
             return sign
-        return QuadraticSurd(self.a - p[0], self.b - p[1], self.d)._sign()
+        return _exact_sign(self.a, p[0], self.b, p[1], self.d)
 
     def __lt__(self, other):
         c = self._cmp(other)
