@@ -133,6 +133,26 @@ def test_slopes_within_the_laws():
     assert "above theta_f = 1/2" in err.detail and err.x == front - F(21, 10)
 
 
+def test_slopes_in_float_mode_are_judged_to_the_rounding_of_their_reading():
+    """In floats a slope read off two heights w apart is known to twice their allowance over w: a
+    bump of h within that allowance, over a stretch narrow enough to read steeper than theta_f,
+    passes; a bump far beyond it, as narrow, fires (control), and so does a steep stretch wide
+    enough to read its slope well."""
+    sim = tfe.Simulation(PAPER_FLOAT, r0=1, fast=False)
+    sim.run_events(3)
+    tfe.check_invariants(sim)
+    front, width = sim.front, 1e-8                                 # heights are known to 1e-8 here
+    _tent(sim, front - 2, front - 2 + width, 5e-9)                 # slope 1 > theta_f, off by 5e-9
+    assert max(abs(s) for s in sim.profiles()[1].slopes()) > 0.99
+    tfe.check_invariants(sim)
+    _tent(sim, front - 3, front - 3 + width, 1e-3)                 # a spike 1e-3 tall
+    assert "above theta_f = 0.5" in fires(sim, "slopes").detail
+    sim = tfe.Simulation(PAPER_FLOAT, r0=1, fast=False)
+    sim.run_events(3)
+    _tent(sim, sim.front - 2.1, sim.front - 2, 0.1)                # slope 2 over 0.05
+    assert fires(sim, "slopes").x == pytest.approx(sim.front - 2.1)
+
+
 def test_h_continuous():
     sim = paper_run(3)
     g, front = sim.state.ground, sim.front

@@ -741,3 +741,17 @@ def test_a_deficit_within_the_rounding_of_its_ground_slope_is_the_one_emitted():
     assert laws.front_deficit_rounding(ex, F(-1, 500), 0) == 0
     assert not ex.policy.same_offset(F(1, 1000), F(1, 1000) + F(1, 10**30), 0)
     _kind_for_kind(3100000134, 400)
+
+
+@pytest.mark.parametrize("seed, events", [(900006228, 264), (1805000555, 400)])
+def test_a_float_run_keeps_every_invariant_to_the_rounding_of_its_readings(seed, events):
+    """``check=True`` judges a float run with its own number policy: a slope read off two heights
+    is known to twice their allowance over its width. Seed 900006228 lays a stretch 3.6e-6 wide
+    from h = -2.3e-13 (0 in exact arithmetic) to 1.2e-6, which reads 1.4e-7 of itself above
+    theta_f; seed 1805000555 one 7e-5 wide 4.4e-10 above. Both were false alarms; the runs keep
+    every invariant to the end (``tests/test_check_invariants.py`` has the controls)."""
+    scen = fuzzgen.floated(fuzzgen.scenario(seed, tfe))
+    sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), check=True, **scen["kwargs"])
+    while sim.event_count < events and sim.next_event_time() <= scen["horizon"]:
+        sim.step()
+    assert sim.event_count == events

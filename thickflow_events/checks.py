@@ -237,7 +237,9 @@ def check_invariants(sim: Simulation) -> None:
     pts = h.points
     for (xa, _, ya), (xb, yb, _) in zip(pts, pts[1:]):
         slope = (yb - ya) / (xb - xa)
-        if laws.above_static_limit(m, slope) > tol("slope", m.theta_max):
+        # float mode: a slope read off two heights is known to their allowance over its width
+        reading = 2 * value_tol / (xb - xa)
+        if laws.above_static_limit(m, slope) > max(tol("slope", m.theta_max), reading):
             limit = f"theta_max = {m.theta_max}" if m.metastable else f"theta_f = {m.theta_f}"
             _fail("slopes", f"h has slope {slope} on [{xa}, {xb}], above {limit}", t, xa)
     if not steps and sim.exact:
