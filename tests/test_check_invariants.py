@@ -151,6 +151,20 @@ def test_slopes_in_float_mode_are_judged_to_the_rounding_of_their_reading():
     sim.run_events(3)
     _tent(sim, sim.front - 2.1, sim.front - 2, 0.1)                # slope 2 over 0.05
     assert fires(sim, "slopes").x == pytest.approx(sim.front - 2.1)
+    # a staircase of pieces each within the allowance of its own reading, which together rise
+    # 200 allowances above theta_f: the stretch is judged whole
+    sim = tfe.Simulation(PAPER_FLOAT, r0=1, fast=False)
+    sim.run_events(3)
+    g, x, allowance = sim.state.ground, sim.front - 2.0, 1e-8      # twice that of the heights
+    start = y = g.value_left(x)
+    for i in range(200):                                           # slopes 1.1 and 1.4: no two alike
+        rise = 0.5e-8 + (0.6 if i % 2 else 0.9) * allowance
+        g.assign(x, x + 1e-8, y, y + rise)
+        x, y = x + 1e-8, y + rise
+    g.assign(x, x + 1.0, y, g.value_left(x + 1.0))
+    sim.run_until(sim.time)
+    assert y - start > 100 * allowance
+    assert fires(sim, "slopes").x == pytest.approx(sim.front - 2.0)
 
 
 def test_h_continuous():

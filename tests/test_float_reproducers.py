@@ -629,15 +629,17 @@ def test_a_zone_that_freezes_at_once_writes_its_sliver_of_trail_over_the_pit_bel
     assert ground.xs == [-2.0, -1.0, -1.0 + 1e-11, 0.0]
 
 
-def test_a_zero_before_a_break_meets_an_edge_beyond_the_rounding_of_both_is_a_detachment():
+def test_a_zero_before_a_break_meets_an_edge_is_the_breaks_when_r_would_reach_it_far_below_0():
     """Seed 716722538's step of h, just emitted by a front at a cliff: r = 9.9e-7 falls at -1.64 to
-    0 at t = 123.974244666 (its doubt: 6.5e-11), 1.18e-8 before the step, climbing at 0.75, meets
-    the regime-B tail above, at -7.5. Their gap is known to 1e-12 of the length scale, so the
-    meeting time to 9.3e-12 (``meeting_doubt``): the zero is a detachment, as in exact arithmetic.
-    Within the rounding of time (1.24e-8) it was the tail's own zero (control, the default); and a
-    zero within the rounding of the meeting and of r is still the edge's (control). Seed
-    1805000555's step does the same 3.3e-7 before its meeting, late in a run (t = 272,255, where
-    the rounding of time is 2.7e-5)."""
+    0 at t = 123.974244666, 1.18e-8 before the step, climbing at 0.75, meets the regime-B tail
+    above, at -7.5: within the rounding of times (1.24e-8), but 180 roundings of the zero's own
+    time (6.5e-11) early. r would reach the tail far below 0, so the zero is the break's, a
+    detachment, as in exact arithmetic (``policy.zero_before``). Seed 1805000555's step does the
+    same 3.3e-7 (4,800 of its roundings) before its meeting, late in a run (t = 272,255).
+    Controls: the same zero, with r's terms 20 times larger (9 roundings early), is the tail's;
+    seed 3100000134's zero, 2.5e-8 before a break meets a front (8 roundings), which is one
+    instant in exact arithmetic, is the front's; a zero within the rounding of the meeting itself
+    is the edge's; and in exact mode any zero before the meeting is a detachment."""
     pol = FloatPolicy(slope=1.2, speed=8.25).for_run(length=76.86796684118674, time=3.666666666666667,
                                                      height=121.66990777)
     t, r, end, size = 123.97424406367338, 9.901487345587157e-07, 123.97424467808426, 107.11826722808266
@@ -647,7 +649,8 @@ def test_a_zero_before_a_break_meets_an_edge_beyond_the_rounding_of_both_is_a_de
     found = Zone._zero_along(pol, t, r, pieces, end, None, size, meeting)
     assert found is not None and found[1] is None
     assert abs(found[0] - 123.97424466631395) <= 1e-14 * end            # the exact zero
-    assert Zone._zero_along(pol, t, r, pieces, end, None, size) is None  # the rounding of time
+    assert 150 < (end - found[0]) / found[2] < 200
+    assert Zone._zero_along(pol, t, r, pieces, end, None, 20 * size, meeting) is None
     late = 1.6430170951795793 * (end - 3e-11 - t)                      # a zero 3e-11 before the meeting
     assert Zone._zero_along(pol, t, late, pieces, end, None, size, meeting) is None
     # seed 1805000555: the step crosses a downhill break 1.3e-4 before its zero
@@ -660,7 +663,13 @@ def test_a_zero_before_a_break_meets_an_edge_beyond_the_rounding_of_both_is_a_de
     assert 5e-9 < meeting < 6e-9 and 3e-7 < end - 272255.5964263928 < pol.slack("t", end)
     found = Zone._zero_along(pol, t, r, pieces, end, None, size, meeting)
     assert found is not None and abs(found[0] - 272255.5964263928) <= 1e-14 * end
-    assert Zone._zero_along(pol, t, r, pieces, end, None, size) is None
+    # seed 3100000134, event 83: exact has downhill_at_front at 359.9837463379155
+    pol = FloatPolicy(slope=4 / 3, speed=2.002).for_run(length=2.25225, time=1126.125, height=3.0)
+    t, r, end = 356.85269366977946, 0.005923352682793315, 359.9837463397258
+    rate = -0.0018918087153522497
+    size = 3.0378907266626657e-09 * -rate / 1e-12                      # its zero is known to 3.0e-9
+    assert Zone._zero_along(pol, t, r, [(rate, None, None)], end, None, size, 0.0) is None
+    assert 2e-8 < end - (t + r / -rate) < pol.slack("t", end)
     # exact mode: a zero before the meeting, however close, is a detachment; one at it is not
     exact = tfe.ThickFlow(F(15, 2), F(3, 4), F(6, 5)).policy
     assert exact.meeting_doubt(F(-67), F(33, 4), F(124)) == 0

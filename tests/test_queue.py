@@ -6,6 +6,8 @@ from thickflow_events.queue import EventQueue
 
 
 class Owner:
+    precedes = None
+
     def __init__(self):
         self.version = 0
 
@@ -48,3 +50,24 @@ def test_peek_does_not_remove():
     q, o = EventQueue(), Owner()
     q.push(5, 0, "e", o)
     assert q.peek()[0] == 5 and q.pop()[0] == 5 and q.peek() is None
+
+
+def test_pop_by_rank_takes_the_lowest_rank_in_the_window_and_nothing_an_entry_precedes():
+    """Float mode: within the window the lowest rank goes first, but an entry whose owner names a
+    time it precedes (a detachment before its break meets an edge) keeps everything at or after
+    that time out of the window, even when it is not the window's first entry (control: without
+    it, the later entry of lower rank goes first)."""
+    def queue(precedes):
+        q, a, d, b = EventQueue(), Owner(), Owner(), Owner()
+        q.push(1.0, 5, "unrelated", a)
+        q.push(1.1, 3, "detachment", d)
+        q.push(1.2, 1, "at the meeting", b)
+        d.precedes = precedes
+        return q
+    window = lambda first, e: 0.5                       # noqa: E731
+    q = queue(1.15)
+    assert [q.pop_by_rank(window)[3] for _ in range(3)] == ["detachment", "at the meeting", "unrelated"]
+    q = queue(None)
+    assert [q.pop_by_rank(window)[3] for _ in range(3)] == ["at the meeting", "detachment", "unrelated"]
+    q = queue(1.2)                                     # at the time it names: out of the window too
+    assert q.pop_by_rank(window)[3] == "detachment"

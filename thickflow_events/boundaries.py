@@ -516,12 +516,15 @@ class Front(Boundary):
             if z.down.breaks:
                 when = _meet(self, t, z.down.lowest, z.down, pol)
                 if when is not None:
-                    if best is not None and abs(self.x(when) - far.at) <= pol.place_rounding(
-                            far.at, self.speed, when):
+                    if (best is not None and abs(self.x(when) - far.at) <= pol.place_rounding(
+                            far.at, self.speed, when)
+                            and abs(when - best[0]) <= pol.meeting_doubt(far.at, self.speed, when)):
                         # the break reaches the front where it stands within the rounding of its
-                        # own place (``place_rounding``) of the far boundary: one event, the front's
-                        # arrival, at the break's time. A slow front's own arrival time is known
-                        # only to that rounding over its speed; had it come later, the boundary
+                        # own place (``place_rounding``) of the far boundary, and within the rounding
+                        # of the front's arrival time (``meeting_doubt``, never more than
+                        # ``DOUBT_LIMIT`` of the time): one event, the front's arrival, at the
+                        # break's time. A slow front's own arrival time is known only to that
+                        # rounding of its place over its speed; had it come later, the boundary
                         # would reflect the break that much late, and a reflected uphill break
                         # moves v_u / v times as far as the downhill one in that time
                         best = (when, far.arrival_kind)

@@ -234,14 +234,23 @@ def check_invariants(sim: Simulation) -> None:
     gap = h - state.initial
     if not _metastable_pile(state) and gap.min() < -value_tol:
         _fail("h >= initial pile", f"h is below the initial pile by {-gap.min()}", t, _where_min(gap))
+    # the rise of h above the steepest static slope, over every stretch of consecutive pieces
+    # without a step (the largest such sum, kept as the pieces are read): none in exact arithmetic,
+    # and in floats no more than the heights' own allowance, twice, however narrow the stretch (a
+    # slope read off two close heights is known only to that over their distance), or than the
+    # rounding of slopes over its width
     pts = h.points
-    for (xa, _, ya), (xb, yb, _) in zip(pts, pts[1:]):
-        slope = (yb - ya) / (xb - xa)
-        # float mode: a slope read off two heights is known to their allowance over its width
-        reading = 2 * value_tol / (xb - xa)
-        if laws.above_static_limit(m, slope) > max(tol("slope", m.theta_max), reading):
+    rise, start = None, None
+    for (xa, ya_left, ya), (xb, yb, _) in zip(pts, pts[1:]):
+        excess = laws.above_static_limit(m, (yb - ya) / (xb - xa)) * (xb - xa)
+        if rise is None or ya != ya_left or rise <= 0:
+            rise, start = excess, (xa, ya)         # a stretch starts here
+        else:
+            rise += excess
+        x0, y0 = start
+        if rise > max(tol("slope", m.theta_max) * (xb - x0), 2 * value_tol):
             limit = f"theta_max = {m.theta_max}" if m.metastable else f"theta_f = {m.theta_f}"
-            _fail("slopes", f"h has slope {slope} on [{xa}, {xb}], above {limit}", t, xa)
+            _fail("slopes", f"h has slope {(yb - y0) / (xb - x0)} on [{x0}, {xb}], above {limit}", t, x0)
     if not steps and sim.exact:
         cliffs = set(state.initial.jumps)
         for x in h.jumps:

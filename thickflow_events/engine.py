@@ -771,14 +771,8 @@ class Simulation:
     def _tie_window(self, first, other):
         """Float mode: how far after ``first`` an entry is still simultaneous with it: the policy's
         rounding of time, plus each certificate's own ``doubt`` (a time at which a small r decays to
-        0 is only as good as r). A zone's detachment that its certificate found before the break
-        meets an edge of the zone, beyond the rounding of both times (``Zone.precedes``), comes
-        before that meeting: nothing at or after it is simultaneous with the detachment."""
-        window = self.policy.slack("t", first[0]) + first[4].doubt + other[4].doubt
-        precedes = first[4].precedes
-        if precedes is not None and precedes - first[0] < window:
-            return precedes - first[0]
-        return window
+        0 is only as good as r). The queue cuts it at any ``precedes`` of the entries in it."""
+        return self.policy.slack("t", first[0]) + first[4].doubt + other[4].doubt
 
     def events(self) -> Iterator[Event]:
         """Advance to each next event and yield it, in time order, until nothing is scheduled.

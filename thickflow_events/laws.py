@@ -295,7 +295,7 @@ def front_deficit_rounding(model, s, g_rounding):
     (read off two heights, ``policy.slope_rounding``): ``|s| g_rounding / (v_u - s)``. It bounds the
     change of the deficit with g' at the front's speed s in regime A (s = -v) and in regime B too,
     where s itself follows g' (docs/model.md §3.2). 0 when the slope is a law's (0 in exact mode)."""
-    return -s * g_rounding / (model.v_u - s) if g_rounding else g_rounding
+    return abs(s) * g_rounding / (model.v_u - s) if g_rounding else g_rounding
 
 
 def wall_emitted_excess(model, deficit, dr0_dt):

@@ -59,6 +59,13 @@ OFFSET_RELATIVE = 1e-12
 #: accumulates over a run.
 CHECK_ALLOWANCE = 100
 
+#: How many roundings of its own time a zero of r must come before its break meets an edge,
+#: within the rounding of times, to be the break's own zero and not the edge's: r would reach the
+#: edge that many of its roundings below 0, a state the laws forbid. In the differential fuzz,
+#: zeros that are the edge's in exact arithmetic came at most 12 of them early (a run with
+#: v_u / v = 1000, whose places carry errors that ratio amplifies); genuine ones 180 and 4,800.
+ZERO_LEAD = 50
+
 #: The relative rounding of r = u - c t - k h against the size of its terms: a few thousand ulps,
 #: as the terms carry the rounding of every event that moved the breaks since (10^4 time units and
 #: a few hundred events leave it near 500 ulps).
@@ -124,6 +131,10 @@ class ExactPolicy:
     def meeting_doubt(self, x, closing, when):
         """The rounding of the time two points meet (0 in exact mode)."""
         return 0
+
+    def zero_before(self, hit, end, end_doubt, doubt) -> bool:
+        """True when r reaches 0 at ``hit``, before its break meets an edge at ``end``: ``hit < end``."""
+        return hit < end
 
     def same(self, a, b, what: str) -> bool:
         """``a == b``."""
@@ -215,6 +226,18 @@ class FloatPolicy:
         to ``R_ROUNDING * magnitude``; over the rate that is the rounding of the time, never more
         than ``DOUBT_LIMIT`` of the time itself."""
         return min(R_ROUNDING * magnitude / -rate, DOUBT_LIMIT * max(abs(when), self.scales["t"]))
+
+    def zero_before(self, hit, end, end_doubt, doubt) -> bool:
+        """True when a zero of r at ``hit`` (known to ``doubt``) comes before its break meets an edge
+        at ``end`` (known to ``end_doubt``, ``meeting_doubt``), and is the break's, not the edge's.
+
+        Beyond both roundings and the rounding of times it is the break's. Within the rounding of
+        times it is still the break's when it comes more than ``ZERO_LEAD`` of its own roundings
+        early: r would reach the edge that far below 0, a state the laws forbid. Otherwise it is
+        the edge's own zero, which exact arithmetic may put at the same instant."""
+        if not hit < end - end_doubt - doubt:
+            return False
+        return hit < end - self.slack("t", end) - doubt or end - hit > ZERO_LEAD * doubt
 
     def r_rounding(self, magnitude) -> float:
         """The rounding of r = u - c t - k h computed from terms of size ``magnitude``

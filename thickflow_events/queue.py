@@ -93,7 +93,9 @@ class EventQueue:
     def pop_by_rank(self, window, limit=None):
         """Float mode: among the live entries whose time lies within ``window(first, entry)`` of the
         first one's (and not after ``limit``), remove and return the one of lowest rank (then
-        earliest scheduled).
+        earliest scheduled). An owner whose entry is in the window may name a time its event comes
+        before, whatever the rounding of time (its ``precedes``, a zone's detachment before its
+        break meets an edge): nothing at or after that time is in the window.
 
         The entries are taken off the heap in order up to the first one outside the window; the
         live ones not chosen go back. Runtime complexity: O(k log n) for k entries in the window.
@@ -104,15 +106,20 @@ class EventQueue:
         heap = self._heap
         heappop(heap)
         best, others = first, []
+        cut = first[4].precedes
         while heap:
             e = heap[0]
-            if e[0] > first[0] + window(first, e) or (limit is not None and e[0] > limit):
+            if (e[0] > first[0] + window(first, e) or (limit is not None and e[0] > limit)
+                    or (cut is not None and e[0] >= cut)):
                 break
             heappop(heap)
             if e[4].version != e[5]:
                 if self._stale:
                     self._stale -= 1
                 continue
+            p = e[4].precedes
+            if p is not None and (cut is None or p < cut):
+                cut = p
             if (e[1], e[2]) < (best[1], best[2]):
                 best, e = e, best
             others.append(e)

@@ -30,10 +30,12 @@ _SMALL_PRIMES = [p for p in range(2, 1000) if all(p % q for q in range(2, int(p 
 
 _TEXT = re.compile(r"^\s*(\S+)\s*([+-])\s*(\S+)\*sqrt\((\S+)\)\s*$")
 
-#: The sign of ``a + b sqrt(d)`` is first read off floats: each of a, b, d converts with a relative
-#: error of at most 2^-52, sqrt(d) of 2^-51, so the float sum is within 8 * 2^-52 (< 2e-15) of the
-#: larger of its terms from the exact value. A sum farther than ``SIGN_MARGIN`` of its terms from 0
-#: has the exact sign; nearer, the sign is decided in rationals. The margin is 50 times that error.
+#: The sign of ``(a - c) + (b - e) sqrt(d)`` is first read off floats: each of a, c, b, e and d
+#: converts with a relative error of at most 2^-52, sqrt(d) of 2^-51, and each subtraction, product
+#: and sum adds at most 2^-53 of its result, so the float sum lies within 8 * 2^-52 (< 2e-15) of
+#: the sum of its terms' sizes from the exact value. A sum farther than ``SIGN_MARGIN`` of those
+#: sizes from 0 has the exact sign; nearer, the sign is decided in integers. The margin is 50
+#: times that error. It is no tolerance: the order it gives is the exact one, in every mode.
 SIGN_MARGIN = 1e-13
 #: floats of a part in this range (or exactly 0) keep that relative error: no overflow, no
 #: underflow to subnormals, whose relative error is larger

@@ -370,10 +370,11 @@ class Zone:
         break meets an edge of its zone (a zero then does not count); ``bound`` is the earliest zero
         already found elsewhere (a zero after it does not count). ``how`` is None, or "step" when a
         crossing drops r below 0 at once.
-        In float mode a zero within rounding of ``end`` (the rounding of r, whose terms have the
-        size ``magnitude``, over the rate at which r falls, plus ``end_doubt``, the rounding of the
-        time the break meets the edge: ``policy.meeting_doubt``, by default that of times) is the
-        edge's own zero, not a detachment;
+        In float mode a zero within rounding of ``end`` is the edge's own zero, not a detachment
+        (``policy.zero_before``: the rounding of r, whose terms have the size ``magnitude``, over
+        the rate at which r falls; ``end_doubt``, the rounding of the time the break meets the
+        edge, ``policy.meeting_doubt``; and the rounding of times, unless r would reach the edge
+        far below its rounding of 0);
         and r that falls from above that rounding to within it at a crossing, and does not rise
         after it, reached 0 there (in exact arithmetic it reaches 0 at the crossing, then stays or
         falls); r within its rounding of 0 all along has not fallen to 0.
@@ -385,10 +386,10 @@ class Zone:
         tc = t
         grazed = None                 # float: the doubt of a zero r fell to within rounding at tc
         if end is not None and end_doubt is None:
-            end_doubt = pol.slack("t", end)
+            end_doubt = 0
         for rate, nxt, jump in pieces:
             if grazed is not None:
-                if not rate > 0 and (end is None or tc < end - end_doubt - grazed):
+                if not rate > 0 and (end is None or pol.zero_before(tc, end, end_doubt, grazed)):
                     return tc, None, grazed       # tc <= bound: a crossing past it returned above
                 grazed = None
             crossing = nxt is not None and (end is None or nxt < end)
@@ -400,7 +401,7 @@ class Zone:
                 hit = tc
             doubt = pol.doubt(magnitude, rate, hit) if hit is not None else 0
             if hit is not None and (stop is None or hit <= stop) and (
-                    end is None or hit < end - end_doubt - doubt):
+                    end is None or pol.zero_before(hit, end, end_doubt, doubt)):
                 if (not crossing and end is not None and not pol.exact
                         and pol.cancelled(r + rate * (end - tc), magnitude)):
                     return None           # r stays within its rounding of 0 until the edge meets it
