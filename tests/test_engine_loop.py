@@ -7,7 +7,7 @@ from fractions import Fraction as F
 import pytest
 
 import thickflow_events as tfe
-from thickflow_events import boundaries
+from thickflow_events import boundaries, laws
 from thickflow_events.events import Regime
 
 from helpers import PAPER
@@ -243,3 +243,66 @@ def test_a_step_reaching_the_wall_as_r0_drops_is_one_instant_not_a_zero_in_the_p
     floats.run_until(40.0)
     rel_r, rel_h = fuzzgen.relative_l1(*floats.profiles(), *sim.profiles(), left=-2, k=PAPER.k)
     assert rel_r < 1e-12 and rel_h < 1e-12
+
+
+def _ramp_after_a_stop(stop):
+    """Seed 6444154328 of the fuzz (its schedule up to its first ramp): r0 jumps to 2 at 333/125,
+    drops to 0 at ``stop`` and ramps up at once, to 1/4 at 35469/125, on the floor. The uphill
+    break the front emitted on turning to regime B (t = 12333/125, x = -12) reaches x = 0 at
+    18333/125 exactly."""
+    model = tfe.ThickFlow(F(1, 8), F(1, 4), F(1, 4))
+    schedule = [(0, 0), (F(333, 125), 0), (F(333, 125), 2), (stop, 2), (stop, 0), (F(35469, 125), F(1, 4))]
+    return model, schedule, F(1, 4) / (F(35469, 125) - stop)
+
+
+def _events_at(sim, when):
+    """Step through ``when``; the kinds of the events at that instant."""
+    kinds = []
+    with no_hang():
+        while sim.next_event_time() <= when:
+            ev = sim.step()
+            if ev is not None and ev.time == when:
+                kinds.append(ev.kind.value)
+            assert len(kinds) <= 10, f"a loop at t = {when}: {kinds}"
+    return kinds
+
+
+def test_a_ramp_birth_whose_ground_changes_at_its_instant_is_born_again_not_reflected_forever():
+    """The pouring stops at t0 = 18333/125 and ramps up at once, as an uphill break reaches the
+    wall: the zone below gets a tail there, which then absorbs the break, so the ground under the
+    zone just born changes from the slope 0 (the tail's before the break) to 1/8. The new zone has
+    no width yet. Born on g' = 0 (front speed with sqrt(2185)), it must not reflect the change
+    between its front and the wall at x = 0 for ever (each reflection only nearer the self-similar
+    birth on g' = 1/8, the exact run looped): it is born again on g' = 1/8 (docs/model.md §3.3),
+    and that state is the fixed point of both laws, the front's and the wall's. The run goes on
+    with every invariant and the exact mass. Control: stopped 8 earlier, when no break arrives,
+    the zone is born once, on the slope 0 the tail lays, with no event at the front."""
+    t0 = F(18333, 125)
+    model, schedule, a = _ramp_after_a_stop(t0)
+    sim = tfe.Simulation(model, inflow=schedule, check=True)
+    assert _events_at(sim, t0) == ["pouring_stopped", "uphill_at_tail", "front_at_static_break"]
+    z = sim.state.zones[-1]
+    front, g = z.lower, F(1, 8)
+    assert sim.state.is_wall(z.upper) and front.ahead == g and not z.up.breaks and not z.down.breaks
+    s = laws.ramp_birth_front_speed(model, a, g)
+    assert front.regime is Regime.B and front.speed == s and front.x(sim.time) == s * (sim.time - t0)
+    D, E = z.up.offset(0), z.down.offset(0)
+    assert D == laws.front_emitted_deficit(model, s, g) and E == laws.wall_emitted_excess(model, D, a)
+    assert laws.front_speed(model, Regime.B, D, E, g) == s          # the front would emit D again
+    assert s != laws.ramp_birth_front_speed(model, a, F(0))          # not the birth on the old ground
+    with no_hang():
+        sim.run_until(F(35469, 125) + 50)
+    assert sim.mass() == sim.initial_mass + sim.inflow_mass()
+
+    # the float run reaches the same state at that instant (it used to, after ~50 reflections)
+    floats = tfe.Simulation(tfe.ThickFlow(0.125, 0.25, 0.25), inflow=[(float(t), float(q)) for t, q in schedule])
+    assert len(_events_at(floats, float(t0))) == 3
+    assert floats.state.zones[-1].lower.speed == pytest.approx(float(s), rel=1e-12)
+
+    # control: no break reaches the wall as the pouring stops
+    stop = t0 - 8
+    model, schedule, a = _ramp_after_a_stop(stop)
+    sim = tfe.Simulation(model, inflow=schedule, check=True)
+    assert _events_at(sim, stop) == ["pouring_stopped"]
+    front = sim.state.zones[-1].lower
+    assert front.ahead == 0 and front.speed == laws.ramp_birth_front_speed(model, a, F(0))

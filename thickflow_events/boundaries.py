@@ -577,6 +577,13 @@ class Front(Boundary):
             z.up.absorb_lower(t, x)
         elif kind is K.FRONT_A_TO_B:
             self.regime = Regime.B
+        elif kind is K.FRONT_AT_STATIC_BREAK and self._born_by_a_ramp_now(state, x, t):
+            # the ground it was born on changed at its birth instant (a tail below read a break at
+            # the wall): with no width yet, the zone is the self-similar birth on the new ground,
+            # born again, not a front and a wall reflecting breaks to each other at one place
+            # (which only converges to that birth, never reaching it in exact mode)
+            emitted, touched = state.schedule.birth(state, t, state.schedule.ramp_birth_at(state, t), zone=z)
+            return Fired(kind, x, emitted, touched)
         elif kind is not K.FRONT_AT_STATIC_BREAK:                 # it reached the far boundary
             state.paths.close(self, t)
             return state.far.receive(state, z, t, gone=(self,))
@@ -592,6 +599,13 @@ class Front(Boundary):
         if kind is K.DOWNHILL_AT_FRONT or kind is K.UPHILL_AT_FRONT:
             touched.append(z.upper)               # it may have read the break just absorbed
         return Fired(kind, x, emitted, touched)
+
+    def _born_by_a_ramp_now(self, state, x, t) -> bool:
+        """True when its zone was born at this instant by a ramp of r0 from 0 and has no width yet:
+        the front stands at the inflow wall, its zone's upper edge (docs/model.md §3.3)."""
+        z = self.zone
+        return (state.is_wall(z.upper) and state.policy.same(x, z.upper.x(t), "x")
+                and state.schedule.ramp_birth_at(state, t) is not None)
 
     def can_fire(self, state, kind) -> bool:
         z, regime = self.zone, self.regime
@@ -1178,18 +1192,37 @@ class InflowSchedule:
         wall.zone = None
         return Fired(K.POURING_STOPPED, zero, None, touched + tail.settle(state, t), gone=(wall,))
 
-    def birth(self, state, t, at=None):
+    def ramp_birth_at(self, state, t):
+        """The breakpoint of r0 at t (within rounding) where r0 ramps up from 0, if the schedule has
+        just handled it; else None. A zone at the wall is born by that ramp at that instant."""
+        f = state.inflow
+        times = f.breakpoints
+        i = bisect_right(times, self.done)
+        for b in (times[i - 1] if i > 0 else None, times[i] if i < len(times) else None):
+            if b is not None and state.policy.same(b, t, "t") and f.right(b) == 0 and f.slope(b) > 0:
+                return b
+        return None
+
+    def birth(self, state, t, at=None, zone=None):
         """A zone is born at the wall, and the wall emits for the first time (docs/model.md §3.1, §3.2, §3.3).
 
         A jump of r0 gives a regime-A front at -v. An inflow that ramps up from 0 gives a regime-B
         front at the speed of the self-similar birth (``laws.ramp_birth_front_speed``). Returns
         ``(emitted, touched)``. The inflow is read at ``at`` (its breakpoint; t by default).
+
+        ``zone``: a zone born at this same instant by a ramp, which has no width yet, and whose
+        ground has changed under it since (the ground a tail below lays, once a break reaching that
+        tail at this instant is absorbed): it is born again, on the ground it now stands on. Its
+        front and its families start over; nothing it held has any extent.
         """
         m = state.model
         x = m.zero
         f = state.inflow
         at = t if at is None else at
-        below = state.zones[-1] if state.zones else None
+        if zone is None:
+            below = state.zones[-1] if state.zones else None
+        else:
+            below = state.below(zone)
         g_val, g_slope, _, _ = state.static_ahead(below, x)
         if f.right(at) > 0:
             regime, s = Regime.A, laws.front_regime_A_speed(m)
@@ -1198,15 +1231,28 @@ class InflowSchedule:
             regime = laws.front_regime_on_ground(m, Regime.B, g_slope)
             s = (laws.front_regime_A_speed(m) if regime is Regime.A
                  else laws.ramp_birth_front_speed(m, f.slope(at), g_slope))
-        front = Front(regime, x, t, s, state.paths.track)
+        if zone is None:
+            front = Front(regime, x, t, s, state.paths.track)
+            up, down = state.new_families()
+        else:
+            front, up, down = zone.lower, zone.up, zone.down
+            front.regime = regime
+            front.anchor(x, t, s)
+            front.trail = None
         front.ahead = g_slope
-        up, down = state.new_families()
         D = laws.front_emitted_deficit(m, s, g_slope)
         sigma = laws.slope_from_deficit(m, D)
-        up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t), D)
         E = laws.wall_emitted_excess(m, D, f.slope(at))
         R_x = laws.slope_from_excess(m, E)
-        down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t), E)
-        z = state.new_zone(up, down, front, state.wall)
-        state.append_zone(z)
+        h0 = laws.uphill_invariant(m, g_val, t)
+        R0 = laws.wall_invariant(m, state.inflow.right(t), g_val, t)
+        if zone is None:
+            up.start(sigma, up.q_of(x, t), h0, D)
+            down.start(R_x, down.q_of(x, t), R0, E)
+            z = state.new_zone(up, down, front, state.wall)
+            state.append_zone(z)
+        else:
+            up.restart(sigma, up.q_of(x, t), h0, D, t)
+            down.restart(R_x, down.q_of(x, t), R0, E, t)
+            z = zone
         return sigma, [front, state.wall, z]

@@ -240,14 +240,13 @@ def check_invariants(sim: Simulation) -> None:
     # slope read off two close heights is known only to that over their distance), or than the
     # rounding of slopes over its width
     pts = h.points
-    rise, start = None, None
+    rise = x0 = y0 = None
     for (xa, ya_left, ya), (xb, yb, _) in zip(pts, pts[1:]):
         excess = laws.above_static_limit(m, (yb - ya) / (xb - xa)) * (xb - xa)
         if rise is None or ya != ya_left or rise <= 0:
-            rise, start = excess, (xa, ya)         # a stretch starts here
+            rise, x0, y0 = excess, xa, ya          # a stretch starts here
         else:
             rise += excess
-        x0, y0 = start
         if rise > max(tol("slope", m.theta_max) * (xb - x0), 2 * value_tol):
             limit = f"theta_max = {m.theta_max}" if m.metastable else f"theta_f = {m.theta_f}"
             _fail("slopes", f"h has slope {(yb - y0) / (xb - x0)} on [{x0}, {xb}], above {limit}", t, x0)
