@@ -143,6 +143,21 @@ REPRODUCERS = {
     # off two heights) differently from a reading that had given a deficit: a new uphill break
     # 1.5e-11 of itself off the one emitted, 43 events exact runs do not have
     3100000134: "a slow front reaches a wall as a break does; a deficit within its slope's rounding",
+    # the stretch below a regime-B tail emptied between its place and the next break, 1.4e-14
+    # below it (one place in exact arithmetic, -90753/1100): commit_trail wrote no sliver of it,
+    # and the tail's next trail started at the far end, so that the ground under the zone was left
+    # bare between the end of the ground written and the trail's start, 1.65 below the trail. The
+    # front above reached the break there, read the bare ground, and met the trail's start 1.4e-14
+    # ahead again and again at one instant (t = 1692.18: time could not move on by 9.5e-14)
+    6444153389: "a stretch that empties within rounding of no width",
+    6444154029: "a stretch that empties within rounding of no width (1 ulp)",
+    6444153980: "a stretch that empties within rounding of no width (1 ulp, theta_f = 1)",
+    # a zone froze 8.2e-14 below the start of its tail's trail (one place in exact arithmetic): its
+    # sliver of trail was written over the cliff beside it (the rule of 716824144). The front of the
+    # zone above, moving at -10, stood on the sliver's upper end, a break it had read, and met the
+    # lower end again and again at one instant: it moves 2.8e-13 in one ulp of t = 215.9, and
+    # ``snap`` kept it on the nearest mark, the break where it stood
+    6444153915: "a front on a break it has read, within the rounding of its place of the next",
     # refused on the engine before the rules above (an event before the current time, a
     # regime-B tail or front speed out of its range, r < 0 arriving at a front, 1,700 float
     # events for 400), complete with them together: no one rule alone brings any of them back
@@ -764,3 +779,58 @@ def test_a_float_run_keeps_every_invariant_to_the_rounding_of_its_readings(seed,
     while sim.event_count < events and sim.next_event_time() <= scen["horizon"]:
         sim.step()
     assert sim.event_count == events
+
+
+def test_a_stretch_that_empties_within_rounding_of_no_width_leaves_no_bare_ground():
+    """Seed 6444153389's 25th event: an uphill break reaches a regime-B tail at -82.50272727272711
+    and the stretch below it, to the next break at -82.50272727272713 (one place in exact
+    arithmetic, -90753/1100), is empty. Its far end within the rounding of lengths (1.4e-8) is the
+    tail's place: the tail's next trail starts where the ground written ends, and a front there
+    reads the trail (h = 3.5749), not the ground under the zone 1.65 below it, with a break
+    1.4e-14 ahead (without the rule). A far end beyond the rounding stays where it is (control);
+    exact mode keeps it as it is."""
+    sim = _float_run_of(6444153389, 25)
+    state = sim.state
+    x, end = -82.50272727272711, -82.50272727272713
+    tail = state.zones[0].upper
+    assert tail.x(sim.time) == x and tail.trail[0] == x
+    assert state.ground.breaks_around(x)[0] == x
+    assert state.ground.value_left(x) == pytest.approx(1.9249090909, abs=1e-9)     # under the zone
+    assert state.static_ahead(state.zones[0], x) == (tail.trail[1], tail.trail[2], None, 0)
+    assert abs(tail.trail[1] - 3.5749090909) <= 1e-9
+    # the rule, and a control beyond the rounding of lengths
+    assert state.snap(end, [x]) == x
+    far = x - 2 * state.policy.slack("x", x)
+    assert state.snap(far, [x]) == far
+    exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1)).state
+    assert exact.snap(F(-90753, 1100) - F(1, 10**15), [F(-90753, 1100)]) == F(-90753, 1100) - F(1, 10**15)
+
+
+def test_a_front_on_a_break_it_has_read_is_on_the_next_within_the_rounding_of_its_place():
+    """Seed 6444153915's 165th event: a zone freezes at -0.23345117845175511, 8.2e-14 below the
+    start of its tail's trail, and writes the sliver between over the cliff beside it. The front
+    of the zone above (regime B, -10) stands on the sliver's upper end, a break it has read (its
+    slope, off two heights 8.2e-14 apart, is theta_f within their rounding): the break ahead lies
+    within the rounding of its place (5.1e-9), and less than it moves in one ulp of t = 215.9. It
+    is put on that break and reads the ground beyond it, and the float run follows the exact one
+    kind for kind through 400 events (it met the break 200 times at one instant). A front whose
+    next break lies beyond that rounding stays where it is (control)."""
+    sim = _float_run_of(6444153915, 165)
+    state, t = sim.state, sim.time
+    front = state.zones[0].lower
+    x = front.x(t)
+    g_val, g_slope, nxt, g_rounding = state.static_ahead(None, x)
+    assert x == -0.2334511784516735 and nxt == -0.23345117845175511
+    assert front.regime is Regime.B and front.speed == -10.0 and front.ahead == g_slope == 0.5
+    assert not front._unread(state, t, x, g_val, g_slope, g_rounding)
+    assert x - nxt < 1e-13 < front._place_rounding(state, t, x)
+    assert t + (x - nxt) / front.speed == t                        # time cannot move on to it
+    e = sim.step()
+    assert e.kind is tfe.EventKind.FRONT_AT_STATIC_BREAK and e.x == nxt
+    assert front.ahead == state.static_ahead(None, nxt)[1] != 0.5
+    assert sim.step().kind is tfe.EventKind.INFLOW_CHANGE
+    # control: on that break, the next one (at -1.0936) is far beyond the rounding of its place
+    x0 = front.x0
+    front._onto_break_ahead(state, sim.time)
+    assert front.x0 == x0
+    _kind_for_kind(6444153915, 400)

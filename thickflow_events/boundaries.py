@@ -151,7 +151,10 @@ def _collapse(state, edge, end, t, x, h):
     z = edge.zone
     m = state.model
     x = state.snap(x)          # float: the stretch starts on a static break within rounding of x
-    x_b = _stretch_end(state, z, end, t)
+    # float: a far end within the rounding of lengths of x is x itself: the stretch has no width
+    # (commit_trail would write no sliver of it, and the next trail, starting at the far end,
+    # would leave the ground under the zone bare between the two)
+    x_b = state.snap(_stretch_end(state, z, end, t), [x])
     h_b = z.h_at(m, x_b, t, end)
     if end == 0:
         h_x, h_b = laws.empty_stretch_heights(m, h, h_b)
@@ -483,12 +486,38 @@ class Front(Boundary):
         marks = [mark for mark in marks if abs(mark - x) <= cap]
         if not marks:
             return                                # the usual case: no break near, nothing to read
-        z, m = self.zone, state.model
-        r_x = laws.rolling_slope(m, z.up.offset(0), z.down.offset(0))
-        within = pol.place_rounding(x, self.speed, t, r_x, state.r_slack(z.h_at(m, x, t, 0), t))
-        snapped = state.snap(x, marks, within)
+        snapped = state.snap(x, marks, self._place_rounding(state, t, x))
         if snapped != x:
             self.x0, self.t0 = snapped, t
+
+    def _place_rounding(self, state, t, x):
+        """The rounding of the front's place x (``policy.place_rounding``), r's slope beside it
+        from its zone's lowest segment."""
+        z, m = self.zone, state.model
+        r_x = laws.rolling_slope(m, z.up.offset(0), z.down.offset(0))
+        return state.policy.place_rounding(x, self.speed, t, r_x, state.r_slack(z.h_at(m, x, t, 0), t))
+
+    def _onto_break_ahead(self, state, t):
+        """Float mode, a front that meets the next static break ahead: when it stands on ground it
+        has read (on a break it reached before), within the rounding of its place of that next
+        break, it is put on it. The two are one place in exact arithmetic; the front cannot move
+        across the sliver between them (``snap`` keeps it on the nearest mark, the one it stands
+        on), and would meet the break ahead again and again at one instant."""
+        x = self.x(t)
+        g_val, g_slope, nxt, g_rounding = state.static_ahead(state.below(self.zone), x)
+        if nxt is None or not self.speed < 0 or self._unread(state, t, x, g_val, g_slope, g_rounding):
+            return
+        if x - nxt <= self._place_rounding(state, t, x):
+            self.x0, self.t0 = nxt, t
+
+    def _unread(self, state, t, x, g_val, g_slope, g_rounding) -> bool:
+        """True when the front at x sits on a break it has not yet read: a new slope ahead, beyond
+        the rounding of its reading, or a cliff (the same slope on both sides, but the ground ahead
+        stands above the zone)."""
+        pol = state.policy
+        return ((self.ahead is not None and not pol.same(g_slope, self.ahead, "slope")
+                 and not abs(g_slope - self.ahead) <= g_rounding)
+                or _is_cliff(state, t, g_val, self.zone.h_at(state.model, x, t, 0)))
 
     def certificate(self, state, t):
         """The front's next event: an arrival, the end of its jump, a static break, the far boundary."""
@@ -535,11 +564,7 @@ class Front(Boundary):
                 if when is not None:
                     best = _earlier(best, (when, K.UPHILL_AT_FRONT), pol)
         if self.regime is not Regime.RETREAT:
-            if ((self.ahead is not None and not pol.same(g_slope, self.ahead, "slope")
-                    and not abs(g_slope - self.ahead) <= g_rounding)
-                    or _is_cliff(state, t, g_val, z.h_at(m, x, t, 0))):
-                # it sits on a break it has not yet read: a new slope, or a cliff (the same slope
-                # on both sides, but the ground ahead stands above the zone)
+            if self._unread(state, t, x, g_val, g_slope, g_rounding):
                 best = (t, K.FRONT_AT_STATIC_BREAK)
             elif nxt is not None and self.speed < 0:
                 when = meeting_time(x, self.speed, nxt, m.zero, t, pol.slack("t", t))
@@ -590,6 +615,8 @@ class Front(Boundary):
         if self.regime is not Regime.RETREAT:
             if not state.policy.exact:
                 self._snap_to_break(state, t)
+                if kind is K.FRONT_AT_STATIC_BREAK:
+                    self._onto_break_ahead(state, t)
                 x = self.x(t)
             top = self.cliff_top(state, t, x)
             if top is not None:                                    # it reaches a cliff
