@@ -158,6 +158,14 @@ REPRODUCERS = {
     # lower end again and again at one instant: it moves 2.8e-13 in one ulp of t = 215.9, and
     # ``snap`` kept it on the nearest mark, the break where it stood
     6444153915: "a front on a break it has read, within the rounding of its place of the next",
+    # r reached 0 on a downhill break (moving at -v = -2500) where it crossed an uphill break, one
+    # place in exact arithmetic, -27082025/12012, where h_x drops from theta_f = 2 to -443 (a
+    # steep segment the cliff's foot left). In floats the zero came 6.3e-9 above the uphill
+    # break, within the rounding of the place (6.8e-7), which Family.split ended at the split:
+    # the part below read h off the segment of slope 2, the part above off the steep one, 2.8e-6
+    # lower (r_slack 1.9e-6); the new front stood below the ground the tail laid, a cliff that no
+    # front meets other than by reaching its foot, and the float run was refused
+    6444154478: "a split within rounding of an uphill break is on it",
     # refused on the engine before the rules above (an event before the current time, a
     # regime-B tail or front speed out of its range, r < 0 arriving at a front, 1,700 float
     # events for 400), complete with them together: no one rule alone brings any of them back
@@ -834,3 +842,47 @@ def test_a_front_on_a_break_it_has_read_is_on_the_next_within_the_rounding_of_it
     front._onto_break_ahead(state, sim.time)
     assert front.x0 == x0
     _kind_for_kind(6444153915, 400)
+
+
+def test_a_split_within_the_rounding_of_its_place_of_an_uphill_break_is_on_that_break():
+    """Seed 6444154478's 355th event: r reaches 0 on a downhill break (speed -2500) as it crosses
+    the lowest uphill break of the zone, at -27082025/12012 in exact arithmetic, where h_x drops
+    from theta_f = 2 to -443. In floats the zero lies 6.3e-9 above that break (uphill), within the
+    rounding of its place (6.8e-7), and ``Family.split`` ends the break at the split: without the
+    rule, the part below reads h off the segment of slope 2, the part above off the steep one,
+    2.8e-6 lower (beyond r_slack, 1.9e-6), and the new front stood below the ground the new tail
+    laid: "the front meets a cliff other than by reaching its foot". Put on the break, both
+    parts read the same h there; the float run follows the exact one kind for kind to its cap.
+    A split beyond the rounding of any uphill break stays where it is (control); exact mode
+    ends only a break at the split itself."""
+    sim = _float_run_of(6444154478, 354)
+    state = sim.state
+    z = state.zones[0]
+    t, x = z.due, z.split_at
+    assert z.split_speed == -2500.0
+    brk = z.up.x_of(z.up.lowest, t)
+    within = z.split_rounding(state, x, t)
+    assert 4e-9 < x - brk < 7e-9 < within < 7e-7
+    m = state.model
+    gap = z.h_at(m, x, t, 0) - z.h_at(m, x, t, 1)      # the two sides at the zero's own place
+    assert gap > state.r_slack(z.h_at(m, x, t, 0), t) > 1e-6     # a cliff beyond rounding
+    at_break = abs(z.h_on(m, z.up.lowest, t, 0) - z.h_on(m, z.up.lowest, t, 1))
+    assert at_break < 1e-8 < gap / 100                                   # within the rounding of q
+    # the rule: the break the split ends, within the rounding of the split's place
+    assert z.ended_uphill_breaks(state, x, t) == [brk]
+    assert state.snap(x, z.ended_uphill_breaks(state, x, t), within) == brk
+    e = sim.step()
+    assert e.kind is tfe.EventKind.DETACHMENT and e.x == brk
+    assert [sim.step().kind for _ in range(2)] == [tfe.EventKind.ZONE_FROZEN, tfe.EventKind.FRONT_AT_CLIFF]
+    # control: a split beyond the rounding of lengths of every uphill break stays where it is
+    far = brk - 3 * state.policy.slack("x", brk)
+    assert _float_run_of(6444154478, 354).state.zones[0].ended_uphill_breaks(state, far, t) == []
+    # exact mode: only a break at the split itself
+    scen = fuzzgen.scenario(6444154478, tfe)
+    exact = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
+    exact.run_events(354)
+    ze = exact.state.zones[0]
+    te, xe = ze.due, ze.split_at
+    assert xe == F(-27082025, 12012) and ze.ended_uphill_breaks(exact.state, xe, te) == [xe]
+    assert ze.ended_uphill_breaks(exact.state, xe - F(1, 10**12), te) == []
+    _kind_for_kind(6444154478, 400)

@@ -449,8 +449,15 @@ class Zone:
         # between the two as the ground ahead). The place is that of the break whose r reached 0,
         # known to its own rounding (``split_rounding``), not to that of lengths: a zero put on a
         # break beyond it reads an r that is not 0 (docs/model.md §3.6).
+        # A place that no static mark takes, within that rounding of an uphill break that the split
+        # ends there, is put on that break: h is continuous across it, and the two parts, each
+        # reading h off the segment on its own side, agree on h only there (off it, the part above
+        # would stand below the ground the part below lays by the jump of h_x times the distance:
+        # a cliff, where a steep segment of h meets a gentle one).
         if not pol.exact:
-            x = state.snap(x, within=self.split_rounding(state, x, t))
+            within = self.split_rounding(state, x, t)
+            on = state.snap(x, within=within)
+            x = on if on != x else state.snap(x, self.ended_uphill_breaks(state, x, t), within)
         qu, qd = self.up.q_of(x, t), self.down.q_of(x, t)
         upper_up = self.up.split(qu, t, state.paths.ended_breaks, pol.slack("x", qu))
         upper_down = self.down.split(qd, t, state.paths.ended_breaks, pol.slack("x", qd))
@@ -474,6 +481,15 @@ class Zone:
             emitted, more, gone = land_on_ground(state, new, x, t, top, front)
         return Fired(EventKind.DETACHMENT, x, emitted, touched + more + [new, old_upper, self, self.lower],
                      gone=gone)
+
+    def ended_uphill_breaks(self, state, x, t):
+        """The places of the uphill breaks that a split at x ends (``Family.split``, within the
+        rounding of places in float mode; none in exact mode but a break at x itself)."""
+        up = self.up
+        q = up.q_of(x, t)
+        tol = state.policy.slack("x", q)
+        lo, hi = up.index_left(q - tol), up.index_right(q + tol)
+        return [up.x_of(up.breaks[i], t) for i in range(lo, hi)]
 
     def split_rounding(self, state, x, t):
         """Float mode: the rounding of the place x where r reaches 0 at one of the zone's breaks
