@@ -602,12 +602,12 @@ class Front(Boundary):
             z.up.absorb_lower(t, x)
         elif kind is K.FRONT_A_TO_B:
             self.regime = Regime.B
-        elif kind is K.FRONT_AT_STATIC_BREAK and self._born_by_a_ramp_now(state, x, t):
+        elif kind is K.FRONT_AT_STATIC_BREAK and (ramp := self._ramp_birth_now(state, x, t)) is not None:
             # the ground it was born on changed at its birth instant (a tail below read a break at
             # the wall): with no width yet, the zone is the self-similar birth on the new ground,
             # born again, not a front and a wall reflecting breaks to each other at one place
             # (which only converges to that birth, never reaching it in exact mode)
-            emitted, touched = state.schedule.birth(state, t, state.schedule.ramp_birth_at(state, t), zone=z)
+            emitted, touched = state.schedule.birth(state, t, ramp, zone=z)
             return Fired(kind, x, emitted, touched)
         elif kind is not K.FRONT_AT_STATIC_BREAK:                 # it reached the far boundary
             state.paths.close(self, t)
@@ -627,12 +627,14 @@ class Front(Boundary):
             touched.append(z.upper)               # it may have read the break just absorbed
         return Fired(kind, x, emitted, touched)
 
-    def _born_by_a_ramp_now(self, state, x, t) -> bool:
-        """True when its zone was born at this instant by a ramp of r0 from 0 and has no width yet:
-        the front stands at the inflow wall, its zone's upper edge (docs/model.md §3.3)."""
+    def _ramp_birth_now(self, state, x, t):
+        """The breakpoint of r0 whose ramp from 0 bore its zone at this instant, when the zone has
+        no width yet (the front stands at the inflow wall, its upper edge); None otherwise
+        (docs/model.md §3.3)."""
         z = self.zone
-        return (state.is_wall(z.upper) and state.policy.same(x, z.upper.x(t), "x")
-                and state.schedule.ramp_birth_at(state, t) is not None)
+        if state.is_wall(z.upper) and state.policy.same(x, z.upper.x(t), "x"):
+            return state.schedule.ramp_birth_at(state, t)
+        return None
 
     def can_fire(self, state, kind) -> bool:
         z, regime = self.zone, self.regime
@@ -1135,6 +1137,11 @@ class ClimbingStep(Boundary):
             f"r- = {r}, h = {h} at an edge carrying a step below ground {self.trail_height(self.x(t))}")
 
 
+def _ramps_up(f, b):
+    """True when the inflow schedule f ramps up from 0 at its breakpoint b."""
+    return f.right(b) == 0 and f.slope(b) > 0
+
+
 class InflowSchedule:
     """The pouring schedule r0(t): it owns the events at its breakpoints (docs/model.md §3.1, §3.3)."""
 
@@ -1192,7 +1199,7 @@ class InflowSchedule:
         z = state.wall_zone
         touched = [self]
         emitted = None
-        ramps_up = after == 0 and f.slope(b) > 0
+        ramps_up = _ramps_up(f, b)
         if z is not None:
             if after > 0:
                 emitted, more = state.wall.emit(state, t, jump=before != after)
@@ -1226,7 +1233,7 @@ class InflowSchedule:
         times = f.breakpoints
         i = bisect_right(times, self.done)
         for b in (times[i - 1] if i > 0 else None, times[i] if i < len(times) else None):
-            if b is not None and state.policy.same(b, t, "t") and f.right(b) == 0 and f.slope(b) > 0:
+            if b is not None and state.policy.same(b, t, "t") and _ramps_up(f, b):
                 return b
         return None
 
@@ -1266,20 +1273,17 @@ class InflowSchedule:
             front.regime = regime
             front.anchor(x, t, s)
             front.trail = None
+            up.empty(t)
+            down.empty(t)
         front.ahead = g_slope
         D = laws.front_emitted_deficit(m, s, g_slope)
         sigma = laws.slope_from_deficit(m, D)
+        up.start(sigma, up.q_of(x, t), laws.uphill_invariant(m, g_val, t), D)
         E = laws.wall_emitted_excess(m, D, f.slope(at))
         R_x = laws.slope_from_excess(m, E)
-        h0 = laws.uphill_invariant(m, g_val, t)
-        R0 = laws.wall_invariant(m, state.inflow.right(t), g_val, t)
-        if zone is None:
-            up.start(sigma, up.q_of(x, t), h0, D)
-            down.start(R_x, down.q_of(x, t), R0, E)
+        down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t), E)
+        z = zone
+        if z is None:
             z = state.new_zone(up, down, front, state.wall)
             state.append_zone(z)
-        else:
-            up.restart(sigma, up.q_of(x, t), h0, D, t)
-            down.restart(R_x, down.q_of(x, t), R0, E, t)
-            z = zone
         return sigma, [front, state.wall, z]

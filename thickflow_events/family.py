@@ -265,13 +265,13 @@ class Family:
             self.segments.pop()
             self._close(-1, t, self.x_of(q, t))
 
-    def restart(self, slope, q, value, offset, t) -> None:
-        """Start the family over with one segment, through ``value`` at q: its zone has no width
-        yet (it is born again where it stands), so every break in it ends now, at its one place."""
+    def empty(self, t) -> None:
+        """Leave the family with no segment, for ``start`` to give it its first again: its zone has
+        no width yet (it is born again where it stands), so every break in it ends now, at its one
+        place."""
         self.close_all(t)
         self.segments.clear()
         self._rebuild()
-        self.start(slope, q, value, offset)
 
     def split(self, q, t, ended, tol=0) -> "Family":
         """Cut the family at coordinate q; keep the part below and return the part above.

@@ -28,6 +28,14 @@ from .kinematics import decay_time, meeting_time, positions
 __all__ = ["Zone"]
 
 
+def _ended_range(pol, fam, x, t):
+    """``(lo, hi)``: the indices of the segments of ``fam`` on either side of the breaks that a split
+    at x ends (``Family.split``: those within the rounding of places of x in float mode)."""
+    q = fam.q_of(x, t)
+    tol = pol.slack("x", q)
+    return fam.index_left(q - tol), fam.index_right(q + tol)
+
+
 class Zone:
     """A rolling zone: families ``up`` and ``down``, edges ``lower`` and ``upper``.
 
@@ -362,7 +370,7 @@ class Zone:
         return low - (pol.slack("t", low) + pol.doubt(magnitude, fall, low))
 
     @staticmethod
-    def _zero_along(pol, t, r, pieces, end, bound, magnitude, end_doubt=None):
+    def _zero_along(pol, t, r, pieces, end, bound, magnitude, end_doubt=0):
         """Follow r along one break from time t; return (time, how) of its first zero, or None.
 
         ``pieces`` yields, for each stretch between crossings, the rate of r, the time of the next
@@ -385,8 +393,6 @@ class Zone:
         """
         tc = t
         grazed = None                 # float: the doubt of a zero r fell to within rounding at tc
-        if end is not None and end_doubt is None:
-            end_doubt = 0
         for rate, nxt, jump in pieces:
             if grazed is not None:
                 if not rate > 0 and (end is None or pol.zero_before(tc, end, end_doubt, grazed)):
@@ -486,9 +492,7 @@ class Zone:
         """The places of the uphill breaks that a split at x ends (``Family.split``, within the
         rounding of places in float mode; none in exact mode but a break at x itself)."""
         up = self.up
-        q = up.q_of(x, t)
-        tol = state.policy.slack("x", q)
-        lo, hi = up.index_left(q - tol), up.index_right(q + tol)
+        lo, hi = _ended_range(state.policy, up, x, t)
         return [up.x_of(up.breaks[i], t) for i in range(lo, hi)]
 
     def split_rounding(self, state, x, t):
@@ -499,12 +503,7 @@ class Zone:
         m = state.model
         pol = state.policy
         ro = pol.repose_offset
-        sides = []
-        for fam in (self.up, self.down):
-            q = fam.q_of(x, t)
-            tol = pol.slack("x", q)                  # the breaks ``Family.split`` ends at the split
-            sides.append((fam.index_left(q - tol), fam.index_right(q + tol)))
-        (u_lo, u_hi), (d_lo, d_hi) = sides
+        (u_lo, u_hi), (d_lo, d_hi) = (_ended_range(pol, fam, x, t) for fam in (self.up, self.down))
         r_x = max(abs(laws.rolling_slope(m, ro(self.up.offset(u)), ro(self.down.offset(d))))
                   for u, d in ((u_lo, d_lo), (u_hi, d_hi)))
         h = self.h_at(m, x, t, u_lo)
