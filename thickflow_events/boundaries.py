@@ -217,7 +217,10 @@ def _carries_step(state, up, end):
         return False
     i = 0 if end == 0 else len(up.breaks) - 1
     jump = up.jump(i)
-    return state.policy.positive(abs(jump), "r", up.value(i, up.breaks[i]))
+    pol = state.policy
+    if pol.exact:
+        return jump != 0
+    return pol.positive(abs(jump), "r", up.value(i, up.breaks[i]))
 
 
 class Boundary:
@@ -245,6 +248,9 @@ class Boundary:
     #: whether, as a lower edge, it can reach the inflow wall while the wall pours: it lays static
     #: ground as it goes, on which the pouring then starts a new zone (docs/model.md §3.2)
     lays_ground_to_the_wall = False
+    #: whether, as a far boundary that is a zone's lower edge, it stands still, holds r = 0 and has
+    #: no event but the downhill breaks it reflects (the closed wall): ``fastpath.py`` may run it
+    only_reflects = False
 
     def __init__(self, x0, t0, speed, track: bool = False):
         self.zone = None
@@ -951,6 +957,13 @@ class ClosedWallBoundary(_FarBoundary):
     downhill_kind = K.DOWNHILL_AT_CLOSED_WALL
     #: the law it follows, as an ``UnsupportedRegimeError`` names it
     law = "closed wall (docs/model.md §3.5)"
+    only_reflects = True
+
+    @staticmethod
+    def reflects(model, E):
+        """True when the wall reflects a downhill segment of excess E (``R_x - k theta_f``) that
+        reaches it, keeping r = 0 there; otherwise the zone detaches from it (docs/model.md §3.5)."""
+        return laws.closed_wall_holds(model, E)
 
     def settle(self, state, t):
         """Emit what keeps r = 0 at the wall; or, when that law fails, let the zone detach from the
@@ -958,7 +971,7 @@ class ClosedWallBoundary(_FarBoundary):
         m = state.model
         z = self.zone
         R, R_x, E = z.R_at(m, self.at, t, 0), z.down.slope(0), z.down.offset(0)
-        if not laws.closed_wall_holds(m, E):
+        if not self.reflects(m, E):
             _, h, _, _, r = z.edge_state(m, 0, t)
             state.paths.close(self, t)
             self.zone = None
@@ -997,6 +1010,7 @@ class CliffFoot(ClosedWallBoundary):
     arrival_kind = K.FRONT_AT_CLIFF
     downhill_kind = K.DOWNHILL_AT_CLIFF
     law = "foot of a cliff (docs/model.md §3.2, §3.5)"
+    only_reflects = False              # its deposit also rises to the top (``cliff_filled``)
 
     def settle(self, state, t):
         """As a closed wall; but once the grains stopped here stand as high as the top (a jump of r

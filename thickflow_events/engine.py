@@ -290,7 +290,7 @@ class Simulation:
         self._count = count
         self._queue = EventQueue()
         self._fast_option = bool(fast)
-        self._fast = (fastpath.FastPath() if fast and not history and not check and far is None else None)
+        self._fast = fastpath.FastPath() if fast and not history and not check else None
         self._in_fast = False
         self._cache = None
         self._instant = (None, 0, None)
@@ -689,10 +689,12 @@ class Simulation:
                 return None
             out = fast.step(self._state)
             if out is not None:
-                t, x, kind, emitted = out
+                t, x, kind, emitted, stay = out
                 self.time = t
                 self._cache = None
                 self._count += 1
+                if not stay:
+                    self._leave_fast()
                 return Event(self._count, t, x, kind, emitted, self._state.zones[0].lower.speed)
             self._leave_fast()
         queue = self._queue

@@ -1,12 +1,20 @@
-"""The fast path: the paper's configuration, one break in flight, without the queue.
+"""The fast path: one zone, one break in flight, without the queue.
 
-When a simulation has a single zone attached to the wall, its front advancing in regime B over
-ground with no break ahead, a constant inflow from now on, and at most one break in flight, the
-events can only alternate: the uphill break reaches the wall, which emits a downhill break; that
-break reaches the front, which emits an uphill break. The fast path computes those two events
-directly, with the same laws (``laws.py``) and the same bookkeeping as the general path, but
-without the event queue, without the detachment scan (no interior zero is possible: the only break
-carries r linearly down to 0 exactly at the front) and without rescanning the ground ahead.
+When a simulation has a single zone attached to the wall, a constant inflow from now on, at most
+one break in flight (not a jump), and a lower edge that only reflects what reaches it, the events
+can only alternate: the uphill break reaches the wall, which emits a downhill break; that break
+reaches the lower edge, which emits an uphill break. Two lower edges do so:
+
+- the paper's configuration: a front advancing in regime B over ground with no break ahead;
+- a closed cell: the closed wall at the far end (``ClosedWall``), once one zone spans the cell.
+
+The fast path computes those two events directly, with the same laws (``laws.py``) and the same
+bookkeeping as the general path, but without the event queue, without the detachment scan and
+without rescanning the ground ahead. No interior zero is possible: r is linear along the only
+break between crossings, there are none, and it is r0 > 0 at the wall and 0 at the lower edge
+(docs/model.md §3.2, §3.5), so r at the break stays above 0 until the break arrives. The front's
+law is written out here in its deficit form; the closed wall reflects a break by its own handler
+(``ClosedWallBoundary.fire``).
 
 In exact arithmetic it gives exactly the same events and the same state as the general path
 (``tests/test_fastpath.py`` checks this); in float mode the two agree to rounding. Whenever its
@@ -19,6 +27,7 @@ from . import laws
 from .events import EventKind, Regime
 
 _UP, _DOWN = EventKind.UPHILL_AT_WALL, EventKind.DOWNHILL_AT_FRONT
+_B = Regime.B
 
 __all__ = ["FastPath"]
 
@@ -28,12 +37,17 @@ class FastPath:
 
     It works on the same families as the general path, in the deficit form of the laws (each
     segment carries its offset from the repose slope), so both paths give the same numbers.
+    ``arrival`` is the kind of event a downhill break reaching the lower edge is (set by ``ready``).
     """
 
-    __slots__ = ()
+    __slots__ = ("arrival", "due")
+
+    def __init__(self):
+        self.arrival = _DOWN
+        self.due = None                    # (time, kind) of the next event, when already computed
 
     def ready(self, sim) -> bool:
-        """True when the state is the paper's configuration and nothing else is scheduled.
+        """True when the state is a configuration of the fast path and nothing else is scheduled.
 
         >>> from fractions import Fraction
         >>> from thickflow_events import Simulation, ThickFlow
@@ -47,36 +61,55 @@ class FastPath:
         """
         state = sim.state
         zones = state.zones
-        if len(zones) != 1 or state.far is not None:
+        if len(zones) != 1:
             return False
         z = zones[0]
         f = z.lower
-        if not state.is_wall(z.upper) or f.regime is not Regime.B or len(z.up.breaks) + len(z.down.breaks) != 1:
+        up, down = z.up, z.down
+        if not state.is_wall(z.upper) or len(up.breaks) + len(down.breaks) != 1:
             return False
+        if f is state.far:
+            if not f.only_reflects:
+                return False
+            arrival = f.downhill_kind
+        elif state.far is not None or f.regime is not _B:
+            return False
+        else:
+            arrival = _DOWN
         t = sim.time
         times = state.inflow.breakpoints
         if times and times[-1] > t:
             return False
-        _, slope, nxt, _ = state.static_ahead(None, f.x(t))
-        if nxt is not None or slope != f.ahead:
-            return False
+        if arrival is _DOWN:
+            _, slope, nxt, _ = state.static_ahead(None, f.x(t))
+            if nxt is not None or slope != f.ahead:
+                return False
+            fam = up if up.breaks else down
+            if state.policy.positive(abs(fam.jump(0)), "r", fam.value(0, fam.breaks[0])):
+                return False             # a jump, which a front does more with than reflect it
         live = sim.scheduled()
-        return len(live) == 1 and live[0][1] is (_UP if z.up.breaks else _DOWN)
+        if len(live) == 1 and live[0][1] is (_UP if up.breaks else arrival):
+            self.arrival, self.due = arrival, None
+            return True
+        return False
 
-    @staticmethod
-    def next_event(state):
+    def next_event(self, state):
         """(time, kind) of the next event in the fast configuration."""
+        if self.due is not None:
+            return self.due
         z = state.zones[0]
         if z.up.breaks:
             return (state.model.zero - z.up.breaks[0]) / z.up.speed, _UP
         f = z.lower
-        return (z.down.breaks[0] - f.x0 + f.speed * f.t0) / (f.speed - z.down.speed), _DOWN
+        return (z.down.breaks[0] - f.x0 + f.speed * f.t0) / (f.speed - z.down.speed), self.arrival
 
     def step(self, state):
-        """Process the next event of the fast configuration; return (t, x, kind, emitted).
+        """Process the next event of the fast configuration; return ``(t, x, kind, emitted, stay)``.
 
+        ``stay`` is False when the run must go back to the general path after this event: in a
+        closed cell, r along the break just emitted is not certainly above 0 until it arrives.
         Returns None, changing nothing, when the event would leave the configuration (a downhill
-        slope that would make the front retreat).
+        slope that would make the front retreat, or that the closed wall does not reflect).
         """
         m = state.model
         zero = m.zero
@@ -84,18 +117,29 @@ class FastPath:
         f = z.lower
         up, down = z.up, z.down
         t, kind = self.next_event(state)
+        self.due = None
+        if self.arrival is not _DOWN:
+            # a closed cell: the wall and the closed wall handle the arrivals themselves (each
+            # reflects a break, a step of h or a jump of r among them, by its own law)
+            if kind is _UP:
+                fired = z.upper.fire(state, kind, t)
+            elif f.reflects(m, down.segments[1][2]):
+                fired = f.fire(state, kind, t)
+            else:
+                return None
+            return t, fired.x, kind, fired.emitted, self.positive_in_flight(state, z, t)
         if kind is _UP:
             up.segments.pop()
             up.breaks.pop()
             E = laws.wall_emitted_excess(m, up.segments[0][2], zero)     # r0 is constant from now on
             R_x = laws.slope_from_excess(m, E)
             if R_x == down.segments[0][0]:
-                return t, zero, kind, None
+                return t, zero, kind, None, True
             q = down.q_of(zero, t)                                       # the wall's coordinate now
             slope, b, _ = down.segments[0]
             down.segments.append((R_x, b + (slope - R_x) * q, E))        # continuous at the wall
             down.breaks.append(q)
-            return t, zero, kind, R_x
+            return t, zero, kind, R_x, True
         E = down.segments[1][2]
         if not laws.front_advances(m, E):
             return None
@@ -108,8 +152,27 @@ class FastPath:
         f.x0, f.t0, f.speed = x, t, s
         slope, b, _ = up.segments[0]
         if sigma == slope:
-            return t, x, kind, None
+            return t, x, kind, None, True
         q = up.q_of(x, t)
         up.segments.appendleft((sigma, b + (slope - sigma) * q, D))     # h continuous at the front
         up.breaks.appendleft(q)
-        return t, x, kind, sigma
+        return t, x, kind, sigma, True
+
+    def positive_in_flight(self, state, z, t) -> bool:
+        """True when one break is in flight and r on each side of it stays above 0 until it
+        arrives (at the wall or the closed wall), where it may fall to 0; in float mode, beyond
+        the rounding of r at one end and not below it at the other. r changes linearly along the
+        break (it crosses nothing), at one rate on both sides: the lower side and its two ends
+        decide. Otherwise the general path takes over."""
+        up, down = z.up, z.down
+        if len(up.breaks) + len(down.breaks) != 1:
+            return False
+        m, pol = state.model, state.policy
+        r, rate, h = z.r_along(m, pol, up if up.breaks else down, 0, t)
+        self.due = due = self.next_event(state)
+        arrival = due[0]
+        end = r + rate * (arrival - t)
+        if pol.exact:
+            return min(r, end) >= 0 and max(r, end) > 0
+        slack = state.r_slack(h, arrival)
+        return min(r, end) >= -slack and max(r, end) > slack

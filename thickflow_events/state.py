@@ -247,4 +247,7 @@ class RunState:
 
     def r_slack(self, h, t):
         """The rounding allowance of r = u - c t - k h at height h and time t (0 in exact mode)."""
-        return self.policy.slack("r", laws.rolling_magnitude(self.model, h, t))
+        pol = self.policy
+        if pol.exact:
+            return self.model.zero
+        return pol.slack("r", laws.rolling_magnitude(self.model, h, t))

@@ -100,6 +100,28 @@ class Zone:
         R = self.R_at(model, x, t, end)
         return x, h, self.up.offset(end), self.down.offset(end), laws.rolling_thickness(model, R, h)
 
+    def r_along(self, model, policy, fam, n, t):
+        """``(r, rate, h)`` at break n of ``fam`` (one of the zone's families) at time t: r on the
+        lower of its two sides, the rate at which r changes along the break until it crosses a
+        break of the other family (the same on both sides: docs/model.md §2), and h there. The
+        rate is read off the offsets as ``_rates_ahead`` reads them (``policy.repose_offset``)."""
+        q = fam.breaks[n]
+        x = fam.x_of(q, t)
+        if fam is self.up:                  # h is w + v_u theta_f t: the higher w, the higher h
+            down, up = self.down, self.up
+            qd = down.q_of(x, t)
+            k = down.index_right(qd)
+            h = laws.height_from_invariant(model, max(up.value(n, q), up.value(n + 1, q)), t)
+            r = laws.rolling_thickness(model, self.R_on(model, qd, t, k), h)
+            return r, laws.rolling_rate_on_uphill(model, policy.repose_offset(down.offset(k))), h
+        up, down = self.up, self.down       # R is u - c t: the lower u, the lower R
+        qu = up.q_of(x, t)
+        k = up.index_left(qu)
+        h = self.h_on(model, qu, t, k)
+        R = laws.downhill_value(model, min(down.value(n, q), down.value(n + 1, q)), t)
+        return (laws.rolling_thickness(model, R, h),
+                laws.rolling_rate_on_downhill(model, policy.repose_offset(up.offset(k))), h)
+
     def interval(self, t):
         """``(x_low, x_high)`` now."""
         return self.lower.x(t), self.upper.x(t)
