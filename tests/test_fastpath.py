@@ -2,11 +2,11 @@
 
 from fractions import Fraction as F
 
-from hypothesis import given
+from hypothesis import given, settings
 
 import thickflow_events as tfe
 
-from conftest import paper_parameters
+from conftest import paper_parameters, positive_rationals
 from helpers import PAPER
 
 
@@ -78,3 +78,118 @@ def test_fast_path_in_float_mode_follows_the_general_path():
     assert fast._in_fast
     exact = float(PouringSolution(F(3, 10), 1, F(1, 2), 1).event_time(20000))
     assert abs(fast.time - exact) <= 1e-12 * exact
+
+
+# --- the closed cell ----------------------------------------------------------------------------
+
+def cell_state(sim):
+    z = sim.state.zones[0]
+    return (sim.time, list(z.up.segments), list(z.up.breaks), list(z.down.segments),
+            list(z.down.breaks), z.lower.x0, z.lower.speed, type(z.lower).__name__)
+
+
+@settings(max_examples=40)
+@given(paper_parameters(), positive_rationals(F(1, 4), F(8)))
+def test_closed_cell_fast_and_general_paths_agree_exactly(params, width):
+    """In a closed cell the fast path's events and state equal the general path's, rational for
+    rational, steps of h and jumps of r reflected by the two walls included; and the fast path is
+    the one that ran once a single break circulates."""
+    v, v_u, theta_f, r0 = params
+    model = tfe.ThickFlow(v, v_u, theta_f)
+    far = tfe.ClosedWall(at=-width)
+    fast, slow = tfe.Simulation(model, r0=r0, far=far), tfe.Simulation(model, r0=r0, far=far, fast=False)
+    for _ in range(16):
+        a, b = fast.step(), slow.step()
+        assert a == b
+        if a is None:
+            break                                 # a cell with nothing left in flight
+        if fast.state.zones:
+            assert cell_state(fast) == cell_state(slow)
+    else:
+        z = fast.state.zones[0]
+        if z.lower is fast.state.far and len(z.up.breaks) + len(z.down.breaks) == 1:
+            assert fast._in_fast and not slow._in_fast       # one break circulates: the fast path
+        else:
+            assert not fast._in_fast                         # two or more cross each other
+    t = fast.time + F(1, 7)
+    fast.run_until(t)
+    slow.run_until(t)
+    assert fast.profiles() == slow.profiles() and fast.mass() == slow.mass()
+
+
+def test_closed_cell_fast_path_in_float_mode_follows_the_general_path(monkeypatch):
+    """In float mode the two paths agree kind for kind, to 1e-12 in time, over 20,000 events of
+    the cell, and both keep the cell's period (``sim.cell_period``) to 1e-9. Once on the fast
+    path, the run never goes back to the queue (r along each break is certainly positive)."""
+    model = tfe.ThickFlow(0.3, 1.0, 0.5)
+    far = tfe.ClosedWall(at=-2.0)
+    fast, slow = tfe.Simulation(model, r0=1.0, far=far), tfe.Simulation(model, r0=1.0, far=far, fast=False)
+    b_events = slow.run_events(20000)
+    back = []
+    leave = tfe.Simulation._leave_fast
+    monkeypatch.setattr(tfe.Simulation, "_leave_fast", lambda sim: back.append(sim.time) or leave(sim))
+    a_events = fast.run_events(20000)
+    for a, b in zip(a_events, b_events):
+        assert a.kind is b.kind and abs(a.time - b.time) <= 1e-12 * b.time
+    assert fast._in_fast and back == []
+    period = fast.cell_period
+    walls = [e.time for e in a_events if e.kind is tfe.EventKind.UPHILL_AT_WALL]
+    assert abs((walls[-1] - walls[-101]) / 100 - period) <= 1e-9 * period
+
+
+def test_fast_path_hands_back_when_r_in_flight_is_in_doubt(monkeypatch):
+    """When the check of r along the break just emitted fails, the run goes back to the general
+    path after that event (and comes back to the fast path once the queue holds only that break):
+    the events are still exactly the general path's."""
+    from thickflow_events.fastpath import FastPath
+    model = PAPER
+    far = tfe.ClosedWall(at=-2)
+    slow = tfe.Simulation(model, r0=1, far=far, fast=False).run_events(40)
+    left = []
+    monkeypatch.setattr(FastPath, "positive_in_flight", lambda self, state, z, t: left.append(t) or False)
+    fast = tfe.Simulation(model, r0=1, far=far)
+    assert fast.run_events(40) == slow
+    assert len(left) > 10                        # it went back after every fast event
+
+
+SOUNDNESS_SEEDS = (11, 104, 178, 216, 233, 2, 3, 5)
+
+
+def test_check_of_r_in_flight_catches_every_detachment_before_arrival():
+    """``FastPath.positive_in_flight`` is the fast path's certificate that no detachment comes
+    before the one break in flight arrives. On general-path states of fuzz scenarios where the
+    wall's zone has one break in flight, every zero of r that the general path's detachment scan
+    finds before that arrival makes it False; and it is True on most of the others (it is not
+    refusing everything)."""
+    from fuzzgen import scenario
+    from thickflow_events.fastpath import FastPath
+    caught = passed = 0
+    for seed in SOUNDNESS_SEEDS:
+        scen = scenario(seed, tfe)
+        sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), fast=False, **scen["kwargs"])
+        try:
+            for _ in range(70):
+                state = sim.state
+                for z in state.zones:
+                    if not state.is_wall(z.upper) or len(z.up.breaks) + len(z.down.breaks) != 1:
+                        continue
+                    if z.down.breaks and z.lower.speed == z.down.speed:
+                        continue
+                    fast = FastPath()
+                    ok = fast.positive_in_flight(state, z, sim.time)
+                    arrival = fast.next_event(state)[0]
+                    # the general path's detachment scan, to no horizon: the first zero of r at a
+                    # break were nothing else to happen (its kept bounds are then forgotten)
+                    zero = z._first_zero(state, sim.time)
+                    z.forget()
+                    detaches = zero is not None and zero[0] < arrival
+                    if detaches:
+                        assert not ok, (seed, sim.time)
+                        caught += 1
+                    elif ok:
+                        passed += 1
+                if sim.step() is None or sim.time > scen["horizon"]:
+                    break
+        except tfe.UnsupportedRegimeError:
+            pass
+    assert caught >= 4 and passed >= 20, (caught, passed)
