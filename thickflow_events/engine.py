@@ -123,8 +123,9 @@ class Simulation:
         Keep every processed event in ``sim.history`` and the paths of every break and boundary
         (``break_paths()``, ``boundary_paths()``).
     fast : bool, optional
-        Use the fast path for the paper's configuration (``fastpath.py``), which gives exactly the
-        same events; it is off anyway with ``check`` or ``history`` or a far boundary.
+        Use the fast path for one break in flight (``fastpath.py``: the paper's configuration, and
+        a closed cell once a single break circulates in it), which gives exactly the same events;
+        it is off anyway with ``check`` or ``history``.
 
     Attributes
     ----------

@@ -152,6 +152,10 @@ class ExactPolicy:
         """``value``."""
         return value
 
+    def repose_offsets(self, values) -> list:
+        """``repose_offset`` of each value, as a list."""
+        return list(values)
+
     def positive(self, value, what: str, scale=0) -> bool:
         """``value > 0``."""
         return value > 0
@@ -291,6 +295,11 @@ class FloatPolicy:
         """An offset as the laws read it: 0 when it is 0 but for its rounding (``REPOSE_ROUNDING``
         of the slope scale: the repose slope itself, not a tiny offset from it), else ``value``."""
         return 0.0 if abs(value) <= REPOSE_ROUNDING * self.scales["slope"] else value
+
+    def repose_offsets(self, values) -> list:
+        """``repose_offset`` of each value, as a list (one call for a whole family)."""
+        cut = REPOSE_ROUNDING * self.scales["slope"]
+        return [0.0 if abs(value) <= cut else value for value in values]
 
     def positive(self, value, what: str, scale=0.0) -> bool:
         """True when value is above rounding (of a quantity of size ``scale``)."""

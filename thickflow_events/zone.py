@@ -27,6 +27,9 @@ from .kinematics import decay_time, meeting_time, positions
 
 __all__ = ["Zone"]
 
+_UNKNOWN = (False, None)          # no bound kept for a break: compute one
+_UNREAD = object()                # a value not read yet
+
 
 def _ended_range(pol, fam, x, t):
     """``(lo, hi)``: the indices of the segments of ``fam`` on either side of the breaks that a split
@@ -239,6 +242,10 @@ class Zone:
         for fam, side, xs, kept, new, changed, other in ((down, 0, dx, kept_d, new_d, up_low, up),
                                                          (up, 1, ux, kept_u, new_u, down_high, down)):
             speed, order, other_speed = fam.speed, nd * side, other.speed
+            # the lowest rate of r in the part of the other family that changed (None: a drop of r
+            # is new there), read once a kept bound needs it: a kept bound whose fall is no faster,
+            # with no new drop, still holds
+            worst = _UNREAD
             # the closing speeds of the edges that come toward the family's breaks (None: never)
             from_lo = lo_s - speed if lo_s > speed else None
             from_hi = speed - hi_s if hi_s < speed else None
@@ -259,8 +266,10 @@ class Zone:
                     continue                  # it meets an edge now: its r is that edge's to read
                 # the bound kept holds until the break reaches the part of the other family that
                 # changed since (``changed``), and no later; one in the past is recomputed
-                low = kept.get(q, False)
-                if low is not False and changed is not None:
+                low, fall = kept.get(q, _UNKNOWN)
+                if low is not False and changed is not None and worst is _UNREAD:
+                    worst = self._changed_ahead(m, pol, side, changed)
+                if low is not False and changed is not None and (worst is None or worst < fall):
                     # a coordinate is the characteristic's place at t = 0
                     reach = meeting_time(q, speed, changed, other_speed, zero)
                     if reach is None:
@@ -273,8 +282,9 @@ class Zone:
                 if low is False or (low is not None and low < t):
                     table = tables[side] or self._rates_ahead(m, pol, side, tables)
                     r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
-                    low = self._bound(pol, t, r + table[3][k], table[2][k], magnitude)
-                new[q] = low
+                    fall = table[2][k]
+                    low = self._bound(pol, t, r + table[3][k], fall, magnitude)
+                new[q] = (low, fall)
                 if low is not None and (end is None or low < end) and (limit is None or low <= limit):
                     candidates.append((low, order + n, end, fam, q, closing))
         self._bounds = (new_d, new_u)
@@ -312,6 +322,26 @@ class Zone:
         precedes = end - end_doubt if how is None and end is not None and slack else None
         return hit, (x if how is None else ("step", x)), doubt, fam.speed, precedes
 
+    def _changed_ahead(self, m, pol, side, changed):
+        """The lowest rate of r, along the breaks of one family (side 0: downhill, 1: uphill), in
+        the part of the other family beyond coordinate ``changed`` that changed since the last
+        certificate (``Family.take_changes``); None when a drop of r lies there too (a crossing
+        of a break there that lowers r). Read as ``_rates_ahead`` reads them."""
+        ro = pol.repose_offset
+        zero = m.zero
+        if side == 0:                    # below ``changed`` in the uphill family
+            up = self.up
+            i, j = up.index_left(changed), up.index_right(changed)
+            jumps = [up.jump(b) for b in range(j)]
+            if jumps and any(d < zero for d in laws.rolling_jumps_down_steps(m, jumps)):
+                return None
+            return min(laws.rolling_rate_on_downhill(m, ro(up.offset(s))) for s in range(i + 1))
+        down = self.down                 # above ``changed`` in the downhill family
+        i, j = down.index_right(changed), down.index_left(changed)
+        if any(down.jump(b) < zero for b in range(j, len(down.breaks))):
+            return None
+        return min(laws.rolling_rate_on_uphill(m, ro(down.offset(s))) for s in range(i, len(down.segments)))
+
     def _rates_ahead(self, m, pol, side, tables):
         """The rates of r along the breaks of one family (side 0: downhill, 1: uphill), by the
         segment of the other family a break is in: ``(rates, jumps, fall, drop)``, where ``fall``
@@ -323,11 +353,10 @@ class Zone:
         i-1..0; ahead of an uphill break in downhill segment j, segments j..nd and breaks j..nd-1.
         """
         zero = m.zero
-        ro = pol.repose_offset
+        ro = pol.repose_offsets
         if side == 0:
             up = self.up
-            rate_of = laws.rolling_rate_on_downhill
-            rate = [rate_of(m, ro(o)) for o in up.offsets()]
+            rate = laws.rolling_rates_on_downhill(m, ro(up.offsets()))
             jump = up.jumps()
             if jump:                                # (no call when there is no break)
                 jump = laws.rolling_jumps_down_steps(m, jump)
@@ -335,8 +364,7 @@ class Zone:
             step = -1
         else:
             down = self.down
-            rate_of = laws.rolling_rate_on_uphill
-            rate = [rate_of(m, ro(o)) for o in down.offsets()]
+            rate = laws.rolling_rates_on_uphill(m, ro(down.offsets()))
             jump = down.jumps()
             ahead = range(len(rate) - 2, -1, -1)    # from the highest segment down: segment n, the break above it
             step = 0
