@@ -209,3 +209,19 @@ def test_a_table_of_rates_with_a_wrong_sign_is_caught():
     z = sim.state.zones[0]
     rates = z._rates_ahead(m, m.policy, 0, [None, None])[0]
     assert rates != [laws.rolling_rate_on_downhill(m, -z.up.offset(n)) for n in range(len(z.up.segments))]
+
+
+def test_a_kept_bound_that_the_change_cannot_lower_gives_the_same_events(pruned, monkeypatch):
+    """Exact runs: cutting every kept bound back at a change of the other family ahead of it (as
+    if each change brought a faster fall of r, ``Zone._changed_ahead`` None) gives the same events
+    as keeping those whose fall the change does not beat."""
+    monkeypatch.setattr(Zone, "_changed_ahead", lambda self, m, pol, side, changed: None)
+    assert {seed: events(seed) for seed in SEEDS} == pruned
+
+
+def test_a_bound_kept_past_a_faster_fall_is_caught(pruned, monkeypatch):
+    """Negative control: a kept bound that is kept whatever the part that changed holds (as if
+    it held no fall of r at all) skips breaks that do reach 0 first."""
+    monkeypatch.setattr(Zone, "_changed_ahead", lambda self, m, pol, side, changed: float("inf"))
+    wrong = {seed: events(seed) for seed in SEEDS}
+    assert [s for s in SEEDS if wrong[s] != pruned[s]]
