@@ -134,10 +134,10 @@ def _empty_at(state, z, end, t, x, h, D, E) -> bool:
     pol = state.policy
     D, E = pol.repose_offset(D), pol.repose_offset(E)
     r_x = laws.rolling_slope(m, D, E)
+    if pol.exact:
+        return r_x == 0
     if pol.cancelled(r_x, laws.rolling_slope_magnitude(m, D, E)):
         return True
-    if pol.exact:
-        return False
     if end == 0 and r_x > 0:
         return False                       # r rises above a front: grains roll there
     return abs(r_x * (_stretch_end(state, z, end, t) - x)) <= state.r_slack(h, t)
