@@ -280,15 +280,6 @@ def rolling_rate_on_uphill(model, excess):
     return (model.v + model.v_u) * excess
 
 
-def rolling_rates_on_downhill(model, deficits) -> list:
-    """``rolling_rate_on_downhill`` of each deficit, as a list."""
-    return list(map(mul, repeat(-model.v_u), deficits))
-
-
-def rolling_rates_on_uphill(model, excesses) -> list:
-    """``rolling_rate_on_uphill`` of each excess, as a list."""
-    return list(map(mul, repeat(model.v + model.v_u), excesses))
-
 
 # --- The same laws in deficit form, for long float runs -------------------------------------------
 # Late in a run h_x -> theta_f and R_x -> k theta_f; the differences carry the physics. Written in
