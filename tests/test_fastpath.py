@@ -2,6 +2,7 @@
 
 from fractions import Fraction as F
 
+import pytest
 from hypothesis import given, settings
 
 import thickflow_events as tfe
@@ -193,3 +194,29 @@ def test_check_of_r_in_flight_catches_every_detachment_before_arrival():
         except tfe.UnsupportedRegimeError:
             pass
     assert caught >= 4 and passed >= 20, (caught, passed)
+
+
+def test_a_refusal_on_the_fast_path_names_its_time_and_place_as_the_general_path_does(monkeypatch):
+    """An ``UnsupportedRegimeError`` raised by a wall's handler while the fast path runs the cell
+    names the event's time and place, as the same refusal on the general path does."""
+    from thickflow_events.boundaries import ClosedWallBoundary
+    model, far = PAPER, tfe.ClosedWall(at=-2)
+    calls = []
+
+    def refuse(self, state, kind, t):
+        calls.append(t)
+        if len(calls) > 6:
+            raise tfe.UnsupportedRegimeError(law="closed wall (test)", detail="refused here")
+        return fire(self, state, kind, t)
+
+    fire = ClosedWallBoundary.fire
+    monkeypatch.setattr(ClosedWallBoundary, "fire", refuse)
+    messages = []
+    for fast in (True, False):
+        calls.clear()
+        sim = tfe.Simulation(model, r0=1, far=far, fast=fast)
+        with pytest.raises(tfe.UnsupportedRegimeError) as info:
+            sim.run_events(100)
+        messages.append((str(info.value), info.value.time, info.value.x, sim._in_fast))
+    assert messages[0][:3] == messages[1][:3] and messages[0][1] == calls[-1]
+    assert messages[0][2] == -2 and messages[0][3]          # raised on the fast path, at the wall

@@ -24,6 +24,7 @@ conditions fail, the simulation goes back to the general path, rebuilding its qu
 from __future__ import annotations
 
 from . import laws
+from .errors import UnsupportedRegimeError
 from .events import EventKind, Regime
 
 _UP, _DOWN = EventKind.UPHILL_AT_WALL, EventKind.DOWNHILL_AT_FRONT
@@ -121,13 +122,14 @@ class FastPath:
         if self.arrival is not _DOWN:
             # a closed cell: the wall and the closed wall handle the arrivals themselves (each
             # reflects a break, a step of h or a jump of r among them, by its own law)
-            if kind is _UP:
-                fired = z.upper.fire(state, kind, t)
-            elif f.reflects(m, down.segments[1][2]):
-                fired = f.fire(state, kind, t)
-            else:
+            owner = z.upper if kind is _UP else f
+            if owner is f and not f.reflects(m, down.segments[1][2]):
                 return None
-            return t, fired.x, kind, fired.emitted, self.positive_in_flight(state, z, t)
+            try:
+                fired = owner.fire(state, kind, t)
+            except UnsupportedRegimeError as exc:
+                raise exc.at(t, owner.where(t)) from None     # named as the general path names it
+            return t, fired.x, fired.kind, fired.emitted, self.positive_in_flight(state, z, t)
         if kind is _UP:
             up.segments.pop()
             up.breaks.pop()
