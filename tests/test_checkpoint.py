@@ -194,3 +194,22 @@ def test_a_checkpoint_taken_where_two_edges_share_an_anchor_resumes_the_same_eve
         pass
     again = tfe.Simulation.from_json(sim.to_json())
     assert [(e.kind, e.time, e.x) for e in again.run_events(12)] == [(e.kind, e.time, e.x) for e in sim.run_events(12)]
+
+
+def test_a_front_at_the_far_boundary_on_the_piles_end_loads_from_its_checkpoint():
+    """A front that reaches the closed wall where the pile ends (a static break at the wall) arrives
+    there: recomputed at that instant, its certificate is the arrival, not a break of the ground
+    beyond the wall. So the checkpoint taken at that instant loads (before, it was refused: "the
+    state gives front_at_static_break"), and resumes with the uninterrupted run's events."""
+    def build():
+        return tfe.Simulation(tfe.ThickFlow(F(1), F(3, 2), F(1, 2)),
+                              inflow=[(0, F(7, 12)), (F(1, 12), 0), (F(55, 12), F(31, 12))],
+                              pile=[(F(-1, 12), 2), (0, F(49, 24))], far=tfe.ClosedWall(at=F(-1, 12)), fast=False)
+    ref = build().run_events(21)
+    sim = build()
+    sim.step()
+    front = sim.state.zones[0].lower
+    assert front.x(sim.time) == F(-1, 12)
+    assert front.certificate(sim.state, sim.time) == (F(1, 12), tfe.EventKind.FRONT_AT_CLOSED_WALL)
+    resumed = tfe.Simulation.from_json(sim.to_json())
+    assert [(e.kind, e.time, e.x) for e in resumed.run_events(20)] == [(e.kind, e.time, e.x) for e in ref[1:]]

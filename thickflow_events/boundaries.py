@@ -569,7 +569,10 @@ class Front(Boundary):
                 when = _meet(self, t, z.up.lowest, z.up, pol)
                 if when is not None:
                     best = _earlier(best, (when, K.UPHILL_AT_FRONT), pol)
-        if self.regime is not Regime.RETREAT:
+        # a front that reaches the far boundary now arrives there: the ground beyond is not read
+        arrives = (far is not None and best is not None and best[1] is far.arrival_kind
+                   and not best[0] > t + pol.slack("t", t))
+        if self.regime is not Regime.RETREAT and not arrives:
             if self._unread(state, t, x, g_val, g_slope, g_rounding):
                 best = (t, K.FRONT_AT_STATIC_BREAK)
             elif nxt is not None and self.speed < 0:
