@@ -1,20 +1,23 @@
 """The fast path: one zone, one break in flight, without the queue.
 
 When a simulation has a single zone attached to the wall, a constant inflow from now on, at most
-one break in flight (not a jump), and a lower edge that only reflects what reaches it, the events
-can only alternate: the uphill break reaches the wall, which emits a downhill break; that break
-reaches the lower edge, which emits an uphill break. Two lower edges do so:
+one break in flight, and a lower edge that only reflects what reaches it, the events can only
+alternate: the uphill break reaches the wall, which emits a downhill break; that break reaches the
+lower edge, which emits an uphill break. Two lower edges do so:
 
-- the paper's configuration: a front advancing in regime B over ground with no break ahead;
+- the paper's configuration: a front advancing in regime B over ground with no break ahead (the
+  break carrying no jump);
 - a closed cell: the closed wall at the far end (``ClosedWall``), once one zone spans the cell.
 
 The fast path computes those two events directly, with the same laws (``laws.py``) and the same
 bookkeeping as the general path, but without the event queue, without the detachment scan and
-without rescanning the ground ahead. No interior zero is possible: r is linear along the only
-break between crossings, there are none, and it is r0 > 0 at the wall and 0 at the lower edge
-(docs/model.md §3.2, §3.5), so r at the break stays above 0 until the break arrives. The front's
-law is written out here in its deficit form; the closed wall reflects a break by its own handler
-(``ClosedWallBoundary.fire``).
+without rescanning the ground ahead. r is linear along the only break, which crosses nothing. In
+the paper's configuration it is r0 > 0 at the wall and 0 at the front (docs/model.md §3.2), so no
+interior zero is possible. A closed cell's break may carry a step of h or a jump of r, so after
+each reflection the fast path checks r along the new break to its arrival
+(``FastPath.positive_in_flight``) and otherwise hands the run back to the queue. The front's law
+is written out here in its deficit form; in the cell, the wall and the closed wall reflect a
+break by their own handlers (``InflowWall.fire``, ``ClosedWallBoundary.fire``).
 
 In exact arithmetic it gives exactly the same events and the same state as the general path
 (``tests/test_fastpath.py`` checks this); in float mode the two agree to rounding. Whenever its
