@@ -168,7 +168,8 @@ class FastPath:
         arrives (at the wall or the closed wall), where it may fall to 0; in float mode, beyond
         the rounding of r at one end and not below it at the other. r changes linearly along the
         break (it crosses nothing), at one rate on both sides: the lower side and its two ends
-        decide. Otherwise the general path takes over."""
+        decide. Otherwise the general path takes over. The arrival it reads is kept in ``due``
+        for the next step."""
         up, down = z.up, z.down
         if len(up.breaks) + len(down.breaks) != 1:
             return False

@@ -280,7 +280,6 @@ def rolling_rate_on_uphill(model, excess):
     return (model.v + model.v_u) * excess
 
 
-
 # --- The same laws in deficit form, for long float runs -------------------------------------------
 # Late in a run h_x -> theta_f and R_x -> k theta_f; the differences carry the physics. Written in
 # the differences, the laws above lose nothing to cancellation in floats (and are identical in

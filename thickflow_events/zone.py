@@ -265,20 +265,14 @@ class Zone:
                 if end is not None and end <= t:
                     continue                  # it meets an edge now: its r is that edge's to read
                 # the bound kept holds until the break reaches the part of the other family that
-                # changed since (``changed``), and no later; one in the past is recomputed
+                # changed since (``changed``), and no later, unless that part has no faster fall
+                # of r and no new drop; one in the past is recomputed
                 low, fall = kept.get(q, _UNKNOWN)
-                if low is not False and changed is not None and worst is _UNREAD:
-                    worst = self._changed_ahead(m, pol, side, changed)
-                if low is not False and changed is not None and (worst is None or worst < fall):
-                    # a coordinate is the characteristic's place at t = 0
-                    reach = meeting_time(q, speed, changed, other_speed, zero)
-                    if reach is None:
-                        low = False                   # it met that part before t = 0: recompute
-                    else:
-                        if slack is not None:
-                            reach -= slack("t", reach)
-                        if low is None or reach < low:
-                            low = reach
+                if low is not False and changed is not None:
+                    if worst is _UNREAD:
+                        worst = self._changed_ahead(m, pol, side, changed)
+                    if worst is None or worst < fall:
+                        low = self._cut_back(low, q, speed, changed, other_speed, zero, slack)
                 if low is False or (low is not None and low < t):
                     table = tables[side] or self._rates_ahead(m, pol, side, tables)
                     r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
@@ -321,6 +315,19 @@ class Zone:
         x = fam.x_of(q, hit)
         precedes = end - end_doubt if how is None and end is not None and slack else None
         return hit, (x if how is None else ("step", x)), doubt, fam.speed, precedes
+
+    @staticmethod
+    def _cut_back(low, q, speed, changed, other_speed, zero, slack):
+        """A kept bound ``low`` of the break of coordinate q, cut back to the time the break
+        reaches the characteristic ``changed`` of the other family (less the rounding of that
+        time, ``slack``, in float mode); False (recompute it) when it met it before t = 0. A
+        coordinate is the characteristic's place at t = 0."""
+        reach = meeting_time(q, speed, changed, other_speed, zero)
+        if reach is None:
+            return False
+        if slack is not None:
+            reach -= slack("t", reach)
+        return reach if low is None or reach < low else low
 
     def _changed_ahead(self, m, pol, side, changed):
         """The lowest rate of r, along the breaks of one family (side 0: downhill, 1: uphill), in
