@@ -213,3 +213,93 @@ def test_a_front_at_the_far_boundary_on_the_piles_end_loads_from_its_checkpoint(
     assert front.certificate(sim.state, sim.time) == (F(1, 12), tfe.EventKind.FRONT_AT_CLOSED_WALL)
     resumed = tfe.Simulation.from_json(sim.to_json())
     assert [(e.kind, e.time, e.x) for e in resumed.run_events(20)] == [(e.kind, e.time, e.x) for e in ref[1:]]
+
+
+def test_a_checkpoint_after_a_detachment_that_empties_the_part_below_loads():
+    """A detachment onto a static break whose part below holds no r: its tail collapses at once
+    onto the closed wall, and the part freezes at this same instant. A checkpoint taken between
+    the two events loads (before, it was refused: no regime-B speed exists for a tail over r_x = 0,
+    and the law of its trail divided by its zero speed) and resumes with the run's own events."""
+    def build():
+        return tfe.Simulation(tfe.ThickFlow(F(3, 10), F(3, 2), F(2)), r0=1, far=tfe.ClosedWall(at=F(-1, 4)),
+                              fast=False, pile=[(F(-1, 4), F(5, 3)), (F(-1, 6), F(11, 6)), (F(-1, 12), F(11, 6)),
+                                                (F(-1, 24), F(11, 6)), (0, F(23, 12))])
+    sim = build()
+    events = sim.run_events(11)
+    assert events[-1].kind is tfe.EventKind.DETACHMENT
+    assert sim.scheduled()[0][:2] == (sim.time, tfe.EventKind.ZONE_FROZEN)
+    ref = build().run_events(41)[11:]
+    resumed = tfe.Simulation.from_json(sim.to_json())
+    assert [(e.kind, e.time, e.x) for e in resumed.run_events(30)] == [(e.kind, e.time, e.x) for e in ref]
+
+
+@pytest.mark.parametrize("mode", ["exact", "float"])
+def test_every_edge_moves_at_the_speed_its_law_gives_from_the_saved_state(mode):
+    """After every event of wide random scenarios, each front and tail moves at exactly the speed
+    its law gives from the state a checkpoint saves (``law_speed``): a checkpoint recomputes speeds,
+    so a speed the run set otherwise would resume on other events. In float, a front born by a ramp
+    moved at the ramp's root, which its regime-B law, from the excess the wall emitted, gives
+    an ulp apart (fuzz seed 70); reloaded an ulp higher, it read the ground above a break it stood on."""
+    import fuzzgen
+    checked = 0
+    for seed in range(1, 41):
+        sc = fuzzgen.scenario(seed)
+        if mode == "float":
+            sc = fuzzgen.floated(sc)
+        sim = tfe.Simulation(tfe.ThickFlow(*sc["model"]), **{**sc["kwargs"], "fast": False})
+        for _ in range(40):
+            try:
+                if sim.step() is None:
+                    break
+            except tfe.UnsupportedRegimeError:
+                break
+            state = sim.state
+            for z in state.zones:
+                for edge in (z.lower, z.upper):
+                    if edge is state.far or state.is_wall(edge):
+                        continue
+                    assert edge.speed == edge.law_speed(state, sim.time), (seed, sim.events, edge)
+                    checked += 1
+    assert checked > 1000
+
+
+def test_a_front_born_by_a_ramp_in_float_moves_at_its_regime_law_not_at_the_ramps_root():
+    """The case the test above caught (fuzz seed 70, float): the front born at t = 102.464 by a
+    ramp moves at the regime-B law's speed from the excess the wall emitted, which is an ulp away
+    from the ramp's root itself (the speed it had before)."""
+    import fuzzgen
+    from thickflow_events import laws
+    sc = fuzzgen.floated(fuzzgen.scenario(70))
+    model = tfe.ThickFlow(*sc["model"])
+    sim = tfe.Simulation(model, **sc["kwargs"])
+    while sim.step().kind is not tfe.EventKind.POURING_STOPPED:
+        pass
+    front = sim.state.zones[-1].lower
+    assert (front.x0, front.t0) == (0.0, 102.464)
+    slope = sim.state.inflow.slope(sim.time)
+    root = laws.ramp_birth_front_speed(model, slope, front.ahead)
+    assert front.speed == front.law_speed(sim.state, sim.time) != root
+    assert abs(front.speed - root) <= 4 * abs(root) * 2.0 ** -52
+
+
+@pytest.mark.parametrize("seed, upto", [(70, 30), (125, 75), (150, 25), (604, 16), (719, 35)])
+def test_float_checkpoints_at_every_event_of_these_scenarios_load_and_resume_the_same_events(seed, upto):
+    """Fuzz scenarios, in float, whose checkpoints at one event were refused: seed 70 (a front born
+    by a ramp, reloaded an ulp away from the break it stood on) and 150, and 125 (a tail's time to
+    regime B, certified earlier, differing from the state's own by more than the rounding of
+    times but within the certificate's doubt), and 604 (a front that met a tail, then a tail
+    settled onto it: reloaded, the front took the tail's speed, and its zone came out inverted),
+    and 719 (a detachment's place, certified earlier, within the doubt of its time times the
+    speed of its break of the state's own, but not within the rounding of places).
+    Every checkpoint loads, and the next events are the uninterrupted run's, to the last bit."""
+    import fuzzgen
+    sc = fuzzgen.floated(fuzzgen.scenario(seed))
+    sim = tfe.Simulation(tfe.ThickFlow(*sc["model"]), **sc["kwargs"])
+    texts = []
+    for _ in range(upto):
+        sim.step()
+        texts.append(sim.to_json())
+    ref = [(e.kind, e.time, e.x) for e in tfe.Simulation(tfe.ThickFlow(*sc["model"]), **sc["kwargs"]).run_events(upto + 4)]
+    for i, text in enumerate(texts):
+        resumed = tfe.Simulation.from_json(text)
+        assert [(e.kind, e.time, e.x) for e in resumed.run_events(4)] == ref[i + 1:i + 5], i

@@ -307,6 +307,13 @@ class Boundary:
         zone has any width left (``law_speed`` without that rule)."""
         return self.law_speed(state, None)
 
+    def rests_on_other_edge(self, state, t) -> bool:
+        """True when this edge of a zone settled at t onto the zone's other edge (the zone has no
+        width left, nothing rolls, and it freezes now): it then moves with that edge, and the
+        ground it leaves is the zone's surface as it stands. An edge anchored earlier that meets
+        the other now moved there at its regime's speed."""
+        return self.t0 == t and self.zone.is_spent(state, t)
+
     def steady_certificate(self, state, t):
         """A certificate this lower edge adds to its zone's interior ones (None by default)."""
         return None
@@ -467,10 +474,9 @@ class Front(Boundary):
 
     def law_speed(self, state, t):
         """The speed the laws give this front now, from its regime, its zone's slopes and ``ahead``;
-        on its zone's upper edge (nothing rolls, the zone freezes now), that edge's speed."""
-        z = self.zone
-        if z.is_spent(state, t):
-            return z.upper.speed
+        settled onto its zone's upper edge (``rests_on_other_edge``), that edge's speed."""
+        if self.rests_on_other_edge(state, t):
+            return self.zone.upper.speed
         return self.regime_speed(state)
 
     def regime_speed(self, state):
@@ -744,15 +750,17 @@ class Tail(Boundary):
         return state.policy.same(x, self.zone.lower.x(t), "x")
 
     def law_trail_slope(self, state, t):
-        """The slope of the ground it lays, by its law (docs/model.md §3.3)."""
+        """The slope of the ground it lays, by its law (docs/model.md §3.3); settled onto its
+        zone's lower edge (``rests_on_other_edge``), the zone's surface as it stands."""
+        if self.rests_on_other_edge(state, t):
+            return self.zone.up.slope(-1)
         return laws.frozen_slope(state.model, self.zone.up.slope(-1), self.speed)
 
     def law_speed(self, state, t):
-        """The speed the laws give this tail now, from its regime and its zone's slopes; on its
-        zone's lower edge (nothing rolls, the zone freezes now), that edge's speed."""
-        z = self.zone
-        if z.is_spent(state, t):
-            return z.lower.speed
+        """The speed the laws give this tail now, from its regime and its zone's slopes;
+        settled onto its zone's lower edge (``rests_on_other_edge``), that edge's speed."""
+        if self.rests_on_other_edge(state, t):
+            return self.zone.lower.speed
         return self.regime_speed(state)
 
     def regime_speed(self, state):
@@ -1299,6 +1307,9 @@ class InflowSchedule:
         E = laws.wall_emitted_excess(m, D, f.slope(at))
         R_x = laws.slope_from_excess(m, E)
         down.start(R_x, down.q_of(x, t), laws.wall_invariant(m, state.inflow.right(t), g_val, t), E)
+        # the front moves at the speed its law gives from the state just built, as a checkpoint
+        # recomputes it (in float, the ramp's root less the rounding of its round trip through E)
+        front.anchor(x, t, laws.front_speed(m, regime, D, E, g_slope))
         z = zone
         if z is None:
             z = state.new_zone(up, down, front, state.wall)

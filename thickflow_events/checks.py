@@ -219,9 +219,9 @@ def check_invariants(sim: Simulation) -> None:
                 _fail("edge laws", str(exc), t, x)
             if edge is far:
                 continue
-            law = edge.law_speed(state, t)
             if z.is_spent(state, t) and _pending_at(sim, t, tol):
                 continue                # its edges stand together: it freezes at this instant
+            law = edge.law_speed(state, t)
             if abs(edge.speed - law) > tol("speed", law):
                 what = type(edge).__name__.lower()
                 _fail("edge laws", f"a regime-{edge.regime} {what} moves at {edge.speed}; its law gives {law}", t, x)

@@ -320,10 +320,13 @@ def _derive(sim, zones, field_of):
         if not sim.policy.same(far.r_since, r, "r"):
             raise ValueError(f"checkpoint field far.outflow.r = {far.r_since}: r at the edge was {r} then")
     # first the speeds of the regimes: whether a zone has width left is read from its edges'
-    # places now, which need their speeds (the saved anchors carry none)
+    # places now, which need their speeds (the saved anchors carry none). An edge anchored now
+    # stands at its anchor whatever its speed, and its regime may give none: a tail that
+    # collapsed onto its zone's lower edge at this instant, with nothing rolling below it, moves
+    # with that edge (``law_speed`` below), though no regime-B speed exists there.
     for z in zones:
         for edge in (z.lower, z.upper):
-            if edge is not state.far and not state.is_wall(edge):
+            if edge is not state.far and not state.is_wall(edge) and edge.t0 != t:
                 edge.speed = edge.regime_speed(state)
     for z, f in zip(zones, field_of):
         for end, edge, role in ((0, z.lower, "lower"), (-1, z.upper, "upper")):
@@ -484,7 +487,12 @@ def from_json(cls: type[Simulation], text: str) -> Simulation:
         sim.restore_zones(zones, [(when, kind, owner) for (when, kind, _, _, _), owner in zip(entries, owners)])
         for (_, kind, _, f, x), owner in zip(entries, owners):
             if x is not None and kind is EventKind.DETACHMENT:
-                if owner.split_at is not None and not sim.policy.same(x, owner.split_at, "x"):
+                # float mode: the place the run certified earlier and the state's own agree to the
+                # rounding of places, or to that of the time r falls to 0 (the certificate's doubt)
+                # at the speed of the break (0 in exact mode)
+                at = owner.split_at
+                if (at is not None and not sim.policy.same(x, at, "x")
+                        and not (not isinstance(at, tuple) and abs(x - at) <= abs(owner.split_speed) * owner.doubt)):
                     raise ValueError(f"checkpoint field {f}.x = {x}: the state detaches at {owner.split_at}")
                 owner.split_at = x
     except (AssertionError, UnsupportedRegimeError, ArithmeticError, IndexError, TypeError) as exc:
