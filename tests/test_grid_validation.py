@@ -405,11 +405,14 @@ def test_a_ramp_from_zero_gives_a_self_similar_regime_B_front():
 
 
 def test_a_wrong_ramp_birth_speed_fails_the_comparison(monkeypatch):
-    """Negative control: a birth front 20% slower than the quadratic's root does not converge to the grid."""
+    """Negative control: a birth front 20% slower than the quadratic's root does not converge to the
+    grid. (The wrong root sets the emitted deficit and excess; the front then moves at the speed its
+    regime-B law gives from that excess, far from the right one: h stays off by about 0.33 at every
+    resolution, where the right law's error halves to 0.006.)"""
     right = laws.ramp_birth_front_speed
     monkeypatch.setattr(laws, "ramp_birth_front_speed", lambda model, a, g: 0.8 * right(model, a, g))
     _, errors = ramp_birth_errors()
-    assert errors["h"][-1] > 0.5 and errors["h"][-1] > 0.9 * errors["h"][0]
+    assert errors["h"][-1] > 0.2 and errors["h"][-1] > 0.9 * errors["h"][0]
 
 
 # -- 2. negative controls: a wrong law fails the same comparison --------------------------------
