@@ -380,6 +380,13 @@ class PiecewiseLinear:
 
     def _scalar(self, x, what="evaluating it at"):
         """Validate a scalar argument; reject floats for exact functions."""
+        kind = type(x)
+        if kind is float:                   # the common types first, by their exact type
+            if self._exact:
+                raise _exact_float_error(x, what)
+            return x
+        if kind is Fraction or kind is int:
+            return x
         if isinstance(x, (bool, np.bool_)):
             raise TypeError(f"expected a real number, got the bool {x!r}")
         if isinstance(x, np.integer):
