@@ -886,3 +886,29 @@ def test_a_split_within_the_rounding_of_its_place_of_an_uphill_break_is_on_that_
     assert xe == F(-27082025, 12012) and ze.ended_uphill_breaks(exact.state, xe, te) == [xe]
     assert ze.ended_uphill_breaks(exact.state, xe - F(1, 10**12), te) == []
     _kind_for_kind(6444154478, 400)
+
+
+def test_a_tail_that_collapses_below_a_split_leaves_no_old_ground_under_the_new_front():
+    """Seed 135's 269th event, in float: a detachment 1.9e-9 above the foot of a cliff at
+    x = -7.43416666667045 (on it in exact arithmetic), within the rounding of lengths of it but not
+    of its own place. Below the split nothing rolls, and the tail collapses to the closed wall.
+    Its stretch started on the cliff's foot, leaving the sliver between the foot and the split
+    unwritten: the new front read the old ground there, 11.5 below its zone's surface. It went on
+    in regime B with r = 2.87 at it (``check=True`` refused the state), and a front_at_cliff
+    exact runs do not have. The stretch may start on a break beyond its edge only; the run now
+    follows exact kind for kind and keeps every invariant."""
+    exact, approx = _kind_for_kind(135, 275)
+    assert approx[268].kind is tfe.EventKind.DETACHMENT and approx[269].kind is tfe.EventKind.ZONE_FROZEN
+    sim = _float_run_of(135, 269)
+    state, t = sim.state, sim.time
+    front = state.zones[-1].lower
+    x, foot = front.x(t), -7.43416666667045
+    assert x == -7.434166664786005
+    assert state.snap(x, [foot]) == foot                # within the rounding of lengths of the foot
+    assert state.ground.breaks_around(x)[0] == x        # the stretch written reaches the split
+    z = state.zones[-1]
+    assert state.ground.value_left(x) == pytest.approx(z.h_at(sim.model, x, t, 0), abs=1e-9)
+    assert abs(z.edge_state(sim.model, 0, t)[4]) <= state.r_slack(z.h_at(sim.model, x, t, 0), t)
+    checked = tfe.Simulation(tfe.ThickFlow(*fuzzgen.floated(fuzzgen.scenario(135, tfe))["model"]), check=True,
+                             **fuzzgen.floated(fuzzgen.scenario(135, tfe))["kwargs"])
+    assert len(checked.run_events(275)) == 275

@@ -150,7 +150,14 @@ def _collapse(state, edge, end, t, x, h):
     place (docs/model.md §3.3)."""
     z = edge.zone
     m = state.model
-    x = state.snap(x)          # float: the stretch starts on a static break within rounding of x
+    # float: the stretch starts on a static break within rounding of x, beyond x from the stretch
+    # only (a tail's below it: one above; a front's above it: one below). One on the stretch's
+    # side would leave a sliver of the ground as it was between it and x, unwritten, under the
+    # edge standing at x beside this one (a detachment leaves its tail and its front at one
+    # place); the front would read that old ground, a cliff below its zone's surface, say
+    on = state.snap(x)
+    if (on > x) if end == -1 else (on < x):
+        x = on
     # float: a far end within the rounding of lengths of x is x itself: the stretch has no width
     # (commit_trail would write no sliver of it, and the next trail, starting at the far end,
     # would leave the ground under the zone bare between the two)
