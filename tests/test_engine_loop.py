@@ -209,9 +209,13 @@ def test_float_open_edge_reaches_its_steady_state_when_exact_does():
 
 
 def test_next_event_time_never_reports_an_event_that_changes_nothing():
-    """Every time next_event_time() reports is the time of the event step() then returns."""
+    """Every time next_event_time() reports is the time of the event step() then returns, to the
+    last bit in float too. There, simultaneous events within rounding are taken by rank, and the
+    one taken may lie an ulp or two after the first (seeds 135, 150); and the fast path may take
+    over at the next step, with its own reading of the time (seeds 13, 144, 146). Both used to be
+    reported at the first entry's time: 73 of the first 150 float fuzz scenarios differed."""
     import fuzzgen
-    for seed in (2, 4, 44, 57):
+    for seed in (2, 4, 44, 57, 13, 135, 144, 146, 150):
         for sc in (fuzzgen.scenario(seed), fuzzgen.floated(fuzzgen.scenario(seed))):
             sim = tfe.Simulation(tfe.ThickFlow(*sc["model"]), **sc["kwargs"])
             for _ in range(200):
@@ -223,7 +227,7 @@ def test_next_event_time_never_reports_an_event_that_changes_nothing():
                 assert (when is None) == (ev is None)
                 if ev is None:
                     break
-                assert ev.time >= when and (sim.exact is False or ev.time == when)
+                assert ev.time == when
 
 
 def test_a_step_reaching_the_wall_as_r0_drops_is_one_instant_not_a_zero_in_the_past():

@@ -71,3 +71,26 @@ def test_pop_by_rank_takes_the_lowest_rank_in_the_window_and_nothing_an_entry_pr
     assert [q.pop_by_rank(window)[3] for _ in range(3)] == ["at the meeting", "detachment", "unrelated"]
     q = queue(1.2)                                     # at the time it names: out of the window too
     assert q.pop_by_rank(window)[3] == "detachment"
+
+
+def test_peek_by_rank_names_the_entry_pop_by_rank_takes_and_leaves_the_queue_as_it_was():
+    """``peek_by_rank`` gives the entry ``pop_by_rank`` removes next (the lowest rank in the
+    window, not the earliest entry), and removes nothing; a stale entry on the way is dropped."""
+    q, a, b, c, gone = EventQueue(), Owner(), Owner(), Owner(), Owner()
+    q.push(1.0, 5, "first", a)
+    q.push(1.0000001, 1, "lower rank", b)
+    q.push(2.0, 0, "later", c)
+    q.push(1.00000005, 0, "stale", gone)
+    q.invalidate(gone)
+    window = lambda first, e: 1e-6                      # noqa: E731
+    order = []
+    while True:
+        peeked = q.peek_by_rank(window)
+        assert q.peek_by_rank(window) is peeked         # nothing removed
+        popped = q.pop_by_rank(window)
+        assert popped is peeked
+        if popped is None:
+            break
+        order.append(popped[3])
+    assert order == ["lower rank", "first", "later"]
+    assert q.peek() is None

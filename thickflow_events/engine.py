@@ -684,11 +684,8 @@ class Simulation:
 
     def _step(self, limit: Any) -> Event | None:
         """Process the next event with time <= limit (any time when limit is None)."""
-        fast = self._fast
-        if fast is not None and (self._in_fast or fast.ready(self)):
-            if not self._in_fast:
-                self._in_fast = True
-                self._queue = EventQueue()                 # the fast path keeps no queue
+        if self._on_fast_path():
+            fast = self._fast
             if limit is not None and fast.next_event(self._state)[0] > limit:
                 return None
             out = fast.step(self._state)
@@ -833,10 +830,26 @@ class Simulation:
         >>> sim.next_event_time(), sim.event_count
         (Fraction(26, 3), 0)
         """
-        if self._in_fast:
+        if self._on_fast_path():
             return self._fast.next_event(self._state)[0]
-        entry = self._queue.peek()
-        return None if entry is None else entry[0]
+        if self.exact:
+            entry = self._queue.peek()
+            return None if entry is None else entry[0]
+        # float: the entry ``step`` takes, by rank among those within rounding of the first
+        # one's time, and at no time before now (as ``step`` reports it)
+        entry = self._queue.peek_by_rank(self._tie_window)
+        return None if entry is None else max(entry[0], self.time)
+
+    def _on_fast_path(self) -> bool:
+        """True when the next event is the fast path's: it runs already, or the state is now in
+        its configuration, and it takes over (with no queue of its own)."""
+        if self._in_fast:
+            return True
+        if self._fast is None or not self._fast.ready(self):
+            return False
+        self._in_fast = True
+        self._queue = EventQueue()
+        return True
 
     def _leave_fast(self):
         """Back to the general path: rebuild the queue from the state."""

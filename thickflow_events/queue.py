@@ -100,9 +100,30 @@ class EventQueue:
         The entries are taken off the heap in order up to the first one outside the window; the
         live ones not chosen go back. Runtime complexity: O(k log n) for k entries in the window.
         """
+        best, others = self._window(window, limit)
+        for e in others:
+            heappush(self._heap, e)
+        if best is not None:
+            best[4].due = None
+        return best
+
+    def peek_by_rank(self, window):
+        """Float mode: the entry ``pop_by_rank`` would remove next, without removing it (None when
+        nothing is scheduled). Runtime complexity: O(k log n) for k entries in the window."""
+        best, others = self._window(window, None)
+        for e in others:
+            heappush(self._heap, e)
+        if best is not None:
+            heappush(self._heap, best)
+        return best
+
+    def _window(self, window, limit):
+        """Take the live entries of the window off the heap (stale ones are dropped): the one of
+        lowest rank, and the others, as ``pop_by_rank`` chooses; ``(None, [])`` when nothing is
+        scheduled."""
         first = self.peek()
         if first is None:
-            return None
+            return None, []
         heap = self._heap
         heappop(heap)
         best, others = first, []
@@ -123,10 +144,7 @@ class EventQueue:
             if (e[1], e[2]) < (best[1], best[2]):
                 best, e = e, best
             others.append(e)
-        for e in others:
-            heappush(heap, e)
-        best[4].due = None
-        return best
+        return best, others
 
     def live(self):
         """The live entries in order (for checks). Runtime complexity: O(n log n)."""
