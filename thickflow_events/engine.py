@@ -811,17 +811,18 @@ class Simulation:
             yield event
 
     def next_event_time(self) -> Value | None:
-        """Time of the next scheduled event, without processing it.
+        """Time of the event ``step()`` processes next, without processing it.
 
         Returns
         -------
         number or None
-            The time; None when nothing is scheduled.
+            The time, as that event reports it (to the last bit in float mode, where simultaneous
+            events within rounding are taken by rank); None when nothing is scheduled.
 
         Notes
         -----
         Runtime complexity: amortised O(log n) in the number of queue entries (stale entries are
-        dropped on the way).
+        dropped on the way); in float mode O(k log n) for k entries within rounding of the first.
 
         Examples
         --------
