@@ -282,7 +282,7 @@ def test_a_front_born_by_a_ramp_in_float_moves_at_its_regime_law_not_at_the_ramp
     assert abs(front.speed - root) <= 4 * abs(root) * 2.0 ** -52
 
 
-@pytest.mark.parametrize("seed, upto", [(70, 30), (125, 75), (150, 25), (604, 16), (719, 35)])
+@pytest.mark.parametrize("seed, upto", [(70, 30), (125, 75), (150, 25), (604, 16), (719, 35), (3665, 100)])
 def test_float_checkpoints_at_every_event_of_these_scenarios_load_and_resume_the_same_events(seed, upto):
     """Fuzz scenarios, in float, whose checkpoints at one event were refused: seed 70 (a front born
     by a ramp, reloaded an ulp away from the break it stood on) and 150, and 125 (a tail's time to
@@ -290,7 +290,9 @@ def test_float_checkpoints_at_every_event_of_these_scenarios_load_and_resume_the
     times but within the certificate's doubt), and 604 (a front that met a tail, then a tail
     settled onto it: reloaded, the front took the tail's speed, and its zone came out inverted),
     and 719 (a detachment's place, certified earlier, within the doubt of its time times the
-    speed of its break of the state's own, but not within the rounding of places).
+    speed of its break of the state's own, but not within the rounding of places), and 3665 (a
+    front moving at -1.5e-8 toward a static break 4.3e-8 away: the time it reaches it is known to
+    the rounding of that gap over its speed, and the state's own reading lay 8.8e-9 from the run's).
     Every checkpoint loads, and the next events are the uninterrupted run's, to the last bit."""
     import fuzzgen
     sc = fuzzgen.floated(fuzzgen.scenario(seed))

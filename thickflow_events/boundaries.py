@@ -603,7 +603,12 @@ class Front(Boundary):
                             best = (when, K.FRONT_AT_STATIC_BREAK)
                     else:
                         best = _earlier(best, (when, K.FRONT_AT_STATIC_BREAK), pol)
-        self.doubt = doubt if best is not None and best[1] is K.FRONT_A_TO_B else 0
+        if best is not None and best[1] is K.FRONT_AT_STATIC_BREAK:
+            # the time a front reaches a static break is known to the rounding of their gap over
+            # its speed: a slow front's, late in a run, to far more than the rounding of times
+            self.doubt = pol.meeting_doubt(x, self.speed, best[0])
+        else:
+            self.doubt = doubt if best is not None and best[1] is K.FRONT_A_TO_B else 0
         return best
 
     def fire(self, state, kind, t):
