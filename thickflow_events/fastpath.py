@@ -178,7 +178,5 @@ class FastPath:
         self.due = due = self.next_event(state)
         arrival = due[0]
         end = r + rate * (arrival - t)
-        if pol.exact:
-            return min(r, end) >= 0 and max(r, end) > 0
-        slack = state.r_slack(h, arrival)
+        slack = state.r_slack(h, arrival)                   # 0 in exact mode
         return min(r, end) >= -slack and max(r, end) > slack
