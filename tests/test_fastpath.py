@@ -147,7 +147,7 @@ def test_fast_path_hands_back_when_r_in_flight_is_in_doubt(monkeypatch):
     far = tfe.ClosedWall(at=-2)
     slow = tfe.Simulation(model, r0=1, far=far, fast=False).run_events(40)
     left = []
-    monkeypatch.setattr(FastPath, "positive_in_flight", lambda self, state, z, t: left.append(t) or False)
+    monkeypatch.setattr(FastPath, "keeps_rolling_in_cell", lambda self, state, z, t: left.append(t) or False)
     fast = tfe.Simulation(model, r0=1, far=far)
     assert fast.run_events(40) == slow
     assert len(left) > 10                        # it went back after every fast event
@@ -194,6 +194,36 @@ def test_check_of_r_in_flight_catches_every_detachment_before_arrival():
         except tfe.UnsupportedRegimeError:
             pass
     assert caught >= 4 and passed >= 20, (caught, passed)
+
+
+CELL_SEEDS = (144, 146, 315, 340)               # fuzz scenarios whose closed cell runs on the fast path
+
+
+def test_the_cell_law_of_r_in_flight_agrees_with_r_read_along_the_break(monkeypatch):
+    """In exact arithmetic the fast path decides whether r stays above 0 along a closed cell's
+    break by the jump of r across it alone (``laws.cell_break_keeps_rolling``). At every step of
+    the fast path in these cells it gives what reading r along the break at its two ends gives
+    (``positive_in_flight``): True, and False where r is 0 all along one side (seed 144, whose
+    jump equals r0)."""
+    from fuzzgen import scenario
+    from thickflow_events.fastpath import FastPath
+    law = FastPath.keeps_rolling_in_cell
+    seen = []
+
+    def both(self, state, z, t):
+        out = law(self, state, z, t)
+        seen.append((out, FastPath.positive_in_flight(self, state, z, t)))
+        return out
+
+    monkeypatch.setattr(FastPath, "keeps_rolling_in_cell", both)
+    runs = [tfe.Simulation(PAPER, r0=1, far=tfe.ClosedWall(at=-2))]
+    for seed in CELL_SEEDS:
+        scen = scenario(seed, tfe)
+        runs.append(tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"]))
+    for sim in runs:
+        sim.run_events(120)
+    assert seen and all(a == b for a, b in seen), [p for p in seen if p[0] != p[1]]
+    assert sum(1 for a, _ in seen if not a) >= 3 and sum(1 for a, _ in seen if a) >= 100, len(seen)
 
 
 def test_a_refusal_on_the_fast_path_names_its_time_and_place_as_the_general_path_does(monkeypatch):

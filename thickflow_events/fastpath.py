@@ -15,7 +15,8 @@ without rescanning the ground ahead. r is linear along the only break, which cro
 the paper's configuration it is r0 > 0 at the wall and 0 at the front (docs/model.md §3.2), so no
 interior zero is possible. A closed cell's break may carry a step of h or a jump of r, so after
 each reflection the fast path checks r along the new break to its arrival
-(``FastPath.positive_in_flight``) and otherwise hands the run back to the queue. The front's law
+(``FastPath.keeps_rolling_in_cell``: in exact arithmetic by the jump of r across it,
+``laws.cell_break_keeps_rolling``) and otherwise hands the run back to the queue. The front's law
 is written out here in its deficit form; in the cell, the wall and the closed wall reflect a
 break by their own handlers (``InflowWall.fire``, ``ClosedWallBoundary.fire``).
 
@@ -41,14 +42,16 @@ class FastPath:
 
     It works on the same families as the general path, in the deficit form of the laws (each
     segment carries its offset from the repose slope), so both paths give the same numbers.
-    ``arrival`` is the kind of event a downhill break reaching the lower edge is (set by ``ready``).
+    ``arrival`` is the kind of event a downhill break reaching the lower edge is, and ``r0`` the
+    constant inflow from then on (both set by ``ready``).
     """
 
-    __slots__ = ("arrival", "due")
+    __slots__ = ("arrival", "due", "r0")
 
     def __init__(self):
         self.arrival = _DOWN
         self.due = None                    # (time, kind) of the next event, when already computed
+        self.r0 = None
 
     def ready(self, sim) -> bool:
         """True when the state is a configuration of the fast path and nothing else is scheduled.
@@ -93,7 +96,7 @@ class FastPath:
                 return False             # a jump, which a front does more with than reflect it
         live = sim.scheduled()
         if len(live) == 1 and live[0][1] is (_UP if up.breaks else arrival):
-            self.arrival, self.due = arrival, None
+            self.arrival, self.due, self.r0 = arrival, None, state.inflow.right(t)
             return True
         return False
 
@@ -132,7 +135,7 @@ class FastPath:
                 fired = owner.fire(state, kind, t)
             except UnsupportedRegimeError as exc:
                 raise exc.at(t, owner.where(t)) from None     # named as the general path names it
-            return t, fired.x, fired.kind, fired.emitted, self.positive_in_flight(state, z, t)
+            return t, fired.x, fired.kind, fired.emitted, self.keeps_rolling_in_cell(state, z, t)
         if kind is _UP:
             up.segments.pop()
             up.breaks.pop()
@@ -162,6 +165,20 @@ class FastPath:
         up.segments.appendleft((sigma, b + (slope - sigma) * q, D))     # h continuous at the front
         up.breaks.appendleft(q)
         return t, x, kind, sigma, True
+
+    def keeps_rolling_in_cell(self, state, z, t) -> bool:
+        """``positive_in_flight`` for the zone of a closed cell, under its constant inflow. In exact
+        arithmetic the jump of r across the one break in flight decides alone, by the laws the
+        two walls hold (``laws.cell_break_keeps_rolling``, docs/model.md §3.5); in float mode r is
+        read along it, with its rounding."""
+        up, down = z.up, z.down
+        m = state.model
+        if not state.policy.exact or len(up.breaks) + len(down.breaks) != 1:
+            return self.positive_in_flight(state, z, t)
+        self.due = self.next_event(state)
+        # h is continuous across a downhill break, R across an uphill one
+        r_jump = laws.rolling_jump_across_step(m, up.jump(0)) if up.breaks else down.jump(0)
+        return laws.cell_break_keeps_rolling(m, r_jump, self.r0)
 
     def positive_in_flight(self, state, z, t) -> bool:
         """True when one break is in flight and r on each side of it stays above 0 until it

@@ -77,6 +77,7 @@ __all__ = [
     "rolling_jump_across_step",
     "open_edge_is_steady",
     "cell_period",
+    "cell_break_keeps_rolling",
     "height_rate",
     "climbing_step_trail_slope",
     "inflow_mass",
@@ -547,6 +548,19 @@ def closed_wall_emitted_deficit(model, excess):
 def closed_wall_holds(model, excess) -> bool:
     """The closed-wall law holds while ``R_x - k theta_f >= 0`` (within rounding) (docs/model.md §3.5)."""
     return excess >= -model.policy.threshold(model.k_theta)
+
+
+def cell_break_keeps_rolling(model, r_jump, r0) -> bool:
+    """True when r stays above 0 along the one break in flight in a closed cell, from the wall it
+    leaves to the wall it reaches (where it may fall to 0): ``0 <= [r] < r0``, with ``[r]`` the
+    jump of r across the break (its upper side less its lower) and r0 the constant inflow.
+
+    r is linear along the break at one rate on both sides (docs/model.md §2). On the side of the
+    inflow wall r = r0, on that of the closed wall r = 0 (§3.5), and the jump is carried unchanged:
+    the break's two sides run from r0 - [r] and r0 (a downhill break) to 0 and [r], or from 0 and
+    [r] (an uphill one) to r0 - [r] and r0. The lower side decides."""
+    zero = model.zero
+    return zero <= r_jump < r0
 
 
 def cell_period(model, L):
