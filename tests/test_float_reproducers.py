@@ -175,6 +175,11 @@ REPRODUCERS = {
     1806000138: "the rules above together",
     1804000010: "the rules above together",
     1804000823: "the rules above together",
+    # a tail settled onto a cliff's filled top and wrote its trail, laid at theta_f = 1, from
+    # heights near 20.1 that the zone computed from terms near 3,500 (h = w + v_u theta_f t at
+    # t = 1397); 2.5e-3 wide, it read 3.6e-8 above theta_f, 2.3 times the rounding of the heights
+    # themselves. The front on that top then moved 2e-8 faster than -v, and was refused
+    31416481: "a trail read above theta_f by the rounding of the terms of its heights",
 }
 
 
@@ -288,6 +293,27 @@ def test_a_slope_read_off_close_heights_is_theta_f_within_their_rounding():
     exact = tfe.ThickFlow(F(1, 60), F(1, 2), F(1, 3))
     assert exact.policy.slope_rounding(F(10), F(1, 10**7)) == 0
     assert laws.static_slope(exact, F(1, 3) + F(1, 10**9), 0) == F(1, 3) + F(1, 10**9)
+
+
+def test_a_slope_read_above_theta_f_within_the_rounding_of_its_heights_terms_is_theta_f():
+    """Seed 31416481's ground: a trail laid at theta_f = 1, 2.53e-3 wide, at heights near 20.1
+    that zones computed from terms near 3,500 by t = 1397 (``laws.height_magnitude``), reads
+    3.6e-8 above theta_f: beyond the rounding of the heights themselves (1.6e-8), within that of
+    their terms (2.8e-6), and no ground lies above theta_f, so the laws read theta_f. Controls:
+    the same distance below theta_f is a genuine slope (only the heights' own rounding applies
+    there), and so is one 1e-5 above it; exact mode has no such allowance."""
+    m = tfe.ThickFlow(0.0025, 2.5, 1.0)
+    pol = m.policy
+    read, h, width, t = 1.0000000358488021, 20.10792082496937, 0.002530369539510968, 1397.2420619232971
+    rounding = pol.slope_rounding(h, width)
+    above = pol.slope_rounding(laws.height_magnitude(m, h, t), width)
+    assert 1.5e-8 < rounding < read - 1.0 < 4e-8 and 2e-6 < above < 3e-6
+    assert laws.static_slope(m, read, rounding) == read                 # the heights' own rounding
+    assert laws.static_slope(m, read, rounding, above) == 1.0
+    assert laws.static_slope(m, 2.0 - read, rounding, above) == 2.0 - read
+    assert laws.static_slope(m, 1.0 + 1e-5, rounding, above) == 1.0 + 1e-5
+    exact = tfe.ThickFlow(F(1, 400), F(5, 2), F(1))
+    assert exact.policy.slope_rounding(laws.height_magnitude(exact, F(20), F(1397)), F(1, 400)) == 0
 
 
 def test_a_slope_read_a_rounding_below_theta_f_off_two_heights_is_theta_f():
@@ -429,14 +455,14 @@ def test_the_slope_ahead_of_a_front_comes_with_the_rounding_of_its_reading():
     pile = [(-2.0, 0.0), (-1e-5, 0.9), (0.0, 0.9 + 4e-6)]
     state = tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, pile=pile).state
     pol = state.policy
-    h, slope, nxt, rounding = state.static_ahead(None, -0.5e-5)
+    h, slope, nxt, rounding = state.static_ahead(None, -0.5e-5, 0.0)
     assert nxt == -1e-5 and abs(slope - 0.4) < 1e-6
     assert rounding == pol.slope_rounding(h, 1e-5) and 1e-7 < rounding < 1e-6
-    wide_h, _, _, wide = state.static_ahead(None, -1.0)
+    wide_h, _, _, wide = state.static_ahead(None, -1.0, 0.0)
     assert wide == pol.slope_rounding(wide_h, 2.0 - 1e-5) < rounding / 1e4
     epile = [(F(-2), F(0)), (F(-1, 10**5), F(9, 10)), (F(0), F(9, 10) + F(4, 10**6))]
     exact = tfe.Simulation(tfe.ThickFlow(F(3, 10), F(1), F(1, 2)), r0=F(1), pile=epile).state
-    assert exact.static_ahead(None, F(-1, 2 * 10**5)) == (F(9, 10) + F(2, 10**6), F(2, 5), F(-1, 10**5), 0)
+    assert exact.static_ahead(None, F(-1, 2 * 10**5), F(0)) == (F(9, 10) + F(2, 10**6), F(2, 5), F(-1, 10**5), 0)
 
 
 def test_r_within_its_rounding_of_0_has_reached_it():
@@ -503,6 +529,21 @@ def test_the_meeting_of_two_points_moving_almost_together_is_known_to_their_gap_
     assert pol.meeting_doubt(-1.0, 0.15, when) == pytest.approx(1e-12 * 1206.0 / 0.15)
     exact = tfe.ThickFlow(F(3, 10), F(1), F(1, 2)).policy
     assert exact.meeting_doubt(F(-1206), F(1, 10**8), F(10874)) == 0
+
+
+def test_two_places_of_a_moving_point_agree_to_the_distance_it_moves_in_its_time_doubt():
+    """``policy.same_place``, which a checkpoint's detachment place is checked by: places 1e-6
+    apart agree for a break at -2.5 whose time is known to 1e-6 (beyond the rounding of lengths,
+    1e-9 here), and not when its time is known to 1e-8 (control), nor at 1e-5 apart. Places within
+    the rounding of lengths agree whatever the doubt. Exact mode: only equal places agree."""
+    pol = FloatPolicy(slope=0.5, speed=1.3).for_run(length=10.0, time=1.0, height=1.0)
+    assert not pol.same(-1.0, -1.0 + 1e-6, "x")
+    assert pol.same_place(-1.0, -1.0 + 1e-6, -2.5, 1e-6)
+    assert not pol.same_place(-1.0, -1.0 + 1e-6, -2.5, 1e-8)
+    assert not pol.same_place(-1.0, -1.0 + 1e-5, -2.5, 1e-6)
+    assert pol.same_place(-1.0, -1.0 + 1e-10, -2.5, 0.0)
+    exact = tfe.ThickFlow(F(3, 10), F(1), F(1, 2)).policy
+    assert exact.same_place(F(-1), F(-1), F(-5, 2), 0) and not exact.same_place(F(-1), F(-1) + F(1, 10**30), F(-5, 2), 0)
 
 
 def test_a_downhill_break_meeting_a_tail_that_moves_almost_with_it_is_simultaneous_with_freezing():
@@ -804,7 +845,7 @@ def test_a_stretch_that_empties_within_rounding_of_no_width_leaves_no_bare_groun
     assert tail.x(sim.time) == x and tail.trail[0] == x
     assert state.ground.breaks_around(x)[0] == x
     assert state.ground.value_left(x) == pytest.approx(1.9249090909, abs=1e-9)     # under the zone
-    assert state.static_ahead(state.zones[0], x) == (tail.trail[1], tail.trail[2], None, 0)
+    assert state.static_ahead(state.zones[0], x, sim.time) == (tail.trail[1], tail.trail[2], None, 0)
     assert abs(tail.trail[1] - 3.5749090909) <= 1e-9
     # the rule, and a control beyond the rounding of lengths
     assert state.snap(end, [x]) == x
@@ -827,7 +868,7 @@ def test_a_front_on_a_break_it_has_read_is_on_the_next_within_the_rounding_of_it
     state, t = sim.state, sim.time
     front = state.zones[0].lower
     x = front.x(t)
-    g_val, g_slope, nxt, g_rounding = state.static_ahead(None, x)
+    g_val, g_slope, nxt, g_rounding = state.static_ahead(None, x, t)
     assert x == -0.2334511784516735 and nxt == -0.23345117845175511
     assert front.regime is Regime.B and front.speed == -10.0 and front.ahead == g_slope == 0.5
     assert not front._unread(state, t, x, g_val, g_slope, g_rounding)
@@ -835,7 +876,7 @@ def test_a_front_on_a_break_it_has_read_is_on_the_next_within_the_rounding_of_it
     assert t + (x - nxt) / front.speed == t                        # time cannot move on to it
     e = sim.step()
     assert e.kind is tfe.EventKind.FRONT_AT_STATIC_BREAK and e.x == nxt
-    assert front.ahead == state.static_ahead(None, nxt)[1] != 0.5
+    assert front.ahead == state.static_ahead(None, nxt, t)[1] != 0.5
     assert sim.step().kind is tfe.EventKind.INFLOW_CHANGE
     # control: on that break, the next one (at -1.0936) is far beyond the rounding of its place
     x0 = front.x0

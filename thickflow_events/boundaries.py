@@ -436,7 +436,7 @@ class Front(Boundary):
                 self.anchor(x, t, z.upper.speed)        # nothing rolls: the zone freezes now
                 self.trail = (x, h, z.up.slope(0))
                 return None, touched
-        g_val, g_slope, _, g_rounding = state.static_ahead(below, x)
+        g_val, g_slope, _, g_rounding = state.static_ahead(below, x, t)
         self.regime = laws.front_regime_on_ground(m, self.regime, g_slope)
         s = laws.front_speed(m, self.regime, D, E, g_slope)
         self.anchor(x, t, s)
@@ -472,7 +472,7 @@ class Front(Boundary):
     def cliff_top(self, state, t, x):
         """The top of the cliff whose foot the front stands at (at x), or None: the static ground
         ahead, when it stands above the zone's surface."""
-        g_val, _, _, _ = state.static_ahead(state.below(self.zone), x)
+        g_val, _, _, _ = state.static_ahead(state.below(self.zone), x, t)
         return g_val if _is_cliff(state, t, g_val, self.zone.h_at(state.model, x, t, 0)) else None
 
     def law_trail_slope(self, state, t):
@@ -523,7 +523,7 @@ class Front(Boundary):
         across the sliver between them (``snap`` keeps it on the nearest mark, the one it stands
         on), and would meet the break ahead again and again at one instant."""
         x = self.x(t)
-        g_val, g_slope, nxt, g_rounding = state.static_ahead(state.below(self.zone), x)
+        g_val, g_slope, nxt, g_rounding = state.static_ahead(state.below(self.zone), x, t)
         if nxt is None or not self.speed < 0 or self._unread(state, t, x, g_val, g_slope, g_rounding):
             return
         if x - nxt <= self._place_rounding(state, t, x):
@@ -550,7 +550,7 @@ class Front(Boundary):
         if far is not None and self.speed < 0:
             when = meeting_time(x, self.speed, far.at, m.zero, t, pol.slack("t", t))
             best = None if when is None else (when, far.arrival_kind)
-        g_val, g_slope, nxt, g_rounding = state.static_ahead(below, x)
+        g_val, g_slope, nxt, g_rounding = state.static_ahead(below, x, t)
         doubt = 0
         if self.regime is Regime.A:
             rate = laws.front_regime_A_rate(m, g_slope)
@@ -1294,7 +1294,7 @@ class InflowSchedule:
             below = state.zones[-1] if state.zones else None
         else:
             below = state.below(zone)
-        g_val, g_slope, _, _ = state.static_ahead(below, x)
+        g_val, g_slope, _, _ = state.static_ahead(below, x, t)
         if f.right(at) > 0:
             regime, s = Regime.A, laws.front_regime_A_speed(m)
         else:

@@ -88,7 +88,7 @@ class FastPath:
         if times and times[-1] > t:
             return False
         if arrival is _DOWN:
-            _, slope, nxt, _ = state.static_ahead(None, f.x(t))
+            _, slope, nxt, _ = state.static_ahead(None, f.x(t), t)
             if nxt is not None or slope != f.ahead:
                 return False
             fam = up if up.breaks else down

@@ -489,10 +489,12 @@ def from_json(cls: type[Simulation], text: str) -> Simulation:
             if x is not None and kind is EventKind.DETACHMENT:
                 # float mode: the place the run certified earlier and the state's own agree to the
                 # rounding of places, or to that of the time r falls to 0 (the certificate's doubt)
-                # at the speed of the break (0 in exact mode)
+                # at the speed of the break (``policy.same_place``; equal in exact mode). No place
+                # is saved for a split at a step's crossing, so a state that splits at one
+                # (``split_at`` a tuple) disagrees with the saved place
                 at = owner.split_at
-                if (at is not None and not sim.policy.same(x, at, "x")
-                        and not (not isinstance(at, tuple) and abs(x - at) <= abs(owner.split_speed) * owner.doubt)):
+                if at is not None and (isinstance(at, tuple)
+                                       or not sim.policy.same_place(x, at, owner.split_speed, owner.doubt)):
                     raise ValueError(f"checkpoint field {f}.x = {x}: the state detaches at {owner.split_at}")
                 owner.split_at = x
     except (AssertionError, UnsupportedRegimeError, ArithmeticError, IndexError, TypeError) as exc:

@@ -82,6 +82,7 @@ __all__ = [
     "climbing_step_trail_slope",
     "inflow_mass",
     "layer_width",
+    "height_magnitude",
     "rolling_magnitude",
     "first_event_time",
     "above_static_limit",
@@ -320,20 +321,26 @@ def above_repose(model, slope):
     return slope - model.theta_f
 
 
-def static_slope(model, g_slope, rounding=0):
+def static_slope(model, g_slope, rounding=0, above=None):
     """A static slope as the laws read it. A pile cannot stand steeper than theta_f, and a critical
     one lies exactly at it: in float mode a slope within rounding of theta_f (or above it by no more
-    than the laws' allowance, or than ``rounding``, the slope's own rounding when it was read off
-    two heights close together) is theta_f itself, so that a critical pile emits exactly what the
-    laws say over it, with no spurious deficit for the wall to amplify. Below theta_f the allowance
-    is that of the regime threshold (``policy.threshold``), or ``rounding`` when it is larger: a
-    slope read off two heights is known no better than that on either side (a critical trail
-    written into the ground reads a little below theta_f as often as above it)."""
+    than the laws' allowance, or than ``above``, the rounding of a slope read off two heights close
+    together) is theta_f itself, so that a critical pile emits exactly what the laws say over it,
+    with no spurious deficit for the wall to amplify. Below theta_f the allowance is that of the
+    regime threshold (``policy.threshold``), or ``rounding`` when it is larger: a slope read off
+    two heights is known no better than that on either side (a critical trail written into the
+    ground reads a little below theta_f as often as above it).
+
+    ``above`` (``rounding`` when not given) may be the wider rounding of heights computed from
+    larger terms (``height_magnitude``): no slope of the ground lies above theta_f, so a reading
+    above it is rounding up to that, while below it a genuine slope is kept."""
     theta = model.theta_f
     slack = _slack(model, theta)
     below = model.policy.threshold(theta)
+    if above is None:
+        above = rounding
     if g_slope > theta - (rounding if rounding > below else below) and not g_slope > theta + (
-            rounding if rounding > slack else slack):
+            above if above > slack else slack):
         return theta
     return g_slope
 
@@ -571,6 +578,12 @@ def cell_period(model, L):
 def inflow_mass(model, r0_integral):
     """The mass fed through the wall: v times the integral of r0 (docs/model.md §1)."""
     return model.v * r0_integral
+
+
+def height_magnitude(model, h, t):
+    """The size of the terms of ``h = w + v_u theta_f t``, which sets the rounding of a height that
+    a zone computed by time t, in floats: ``|h| + |v_u theta_f t|``."""
+    return abs(h) + abs(model.v_u * model.theta_f * t)
 
 
 def rolling_magnitude(model, h, t):

@@ -140,6 +140,10 @@ class ExactPolicy:
         """``a == b``."""
         return a == b
 
+    def same_place(self, a, b, speed, doubt) -> bool:
+        """``a == b`` (a time known to its ``doubt`` is exact here)."""
+        return a == b
+
     def same_slope(self, a, b) -> bool:
         """``a == b``."""
         return a == b
@@ -278,6 +282,12 @@ class FloatPolicy:
     def same(self, a, b, what: str) -> bool:
         """True when a and b differ by no more than rounding."""
         return abs(a - b) <= self.slack(what, a)
+
+    def same_place(self, a, b, speed, doubt) -> bool:
+        """True when two places of a point moving at ``speed`` agree to the rounding of places, or
+        to the distance it moves in ``doubt``, the rounding of the time it is at them (a
+        certificate's doubt)."""
+        return abs(a - b) <= self.slack("x", a) or abs(a - b) <= abs(speed) * doubt
 
     def same_slope(self, a, b) -> bool:
         """True when two slopes differ by a few ulps only (the same emission, not a new break)."""

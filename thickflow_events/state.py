@@ -142,9 +142,11 @@ class RunState:
 
     # --- the ground ----------------------------------------------------------------------------
 
-    def static_ahead(self, below, x):
-        """Static height, slope and next break ahead of a front at x, whose zone has ``below`` under
-        it, and the rounding of that slope (``policy.slope_rounding``: 0 for a slope a law gave).
+    def static_ahead(self, below, x, t):
+        """Static height, slope and next break ahead of a front at x at time t, whose zone has
+        ``below`` under it, and the rounding of that slope (``policy.slope_rounding``: 0 for a
+        slope a law gave). Above theta_f the slope is read to the rounding of heights that zones
+        computed by time t (``laws.static_slope``, ``laws.height_magnitude``).
 
         A tail below lays ground that is not yet written to the profile: its trail counts first.
         """
@@ -159,8 +161,10 @@ class RunState:
             nxt = tail.trail[0]
         h = g.value_left(x)
         slope, width = g.piece_left(x)
-        rounding = self.policy.slope_rounding(h, width)
-        return h, laws.static_slope(self.model, slope, rounding), nxt, rounding
+        m, pol = self.model, self.policy
+        rounding = pol.slope_rounding(h, width)
+        above = pol.slope_rounding(laws.height_magnitude(m, h, t), width)
+        return h, laws.static_slope(m, slope, rounding, above), nxt, rounding
 
     def clip_trail(self, tail, low) -> None:
         """The front above rolled down to ``low`` over the tail's pending trail: the trail starts there now."""
