@@ -199,13 +199,14 @@ def test_check_of_r_in_flight_catches_every_detachment_before_arrival():
 CELL_SEEDS = (144, 146, 315, 340)               # fuzz scenarios whose closed cell runs on the fast path
 
 
-def test_the_cell_law_of_r_in_flight_agrees_with_r_read_along_the_break(monkeypatch):
-    """In exact arithmetic the fast path decides whether r stays above 0 along a closed cell's
-    break by the jump of r across it alone (``laws.cell_break_keeps_rolling``). At every step of
-    the fast path in these cells it gives what reading r along the break at its two ends gives
-    (``positive_in_flight``): True, and False where r is 0 all along one side (seed 144, whose
-    jump equals r0)."""
-    from fuzzgen import scenario
+@pytest.mark.parametrize("mode", ["exact", "float"])
+def test_the_cell_law_of_r_in_flight_agrees_with_r_read_along_the_break(monkeypatch, mode):
+    """The fast path decides whether r stays above 0 along a closed cell's break by the jump of r
+    across it (``laws.cell_break_keeps_rolling``; in float mode alone only beyond the rounding of
+    r from the ends of its range). At every step of the fast path in these cells it gives what
+    reading r along the break at its two ends gives (``positive_in_flight``): True, and False
+    where r is 0 all along one side (seed 144, whose jump equals r0)."""
+    from fuzzgen import floated, scenario
     from thickflow_events.fastpath import FastPath
     law = FastPath.keeps_rolling_in_cell
     seen = []
@@ -216,9 +217,12 @@ def test_the_cell_law_of_r_in_flight_agrees_with_r_read_along_the_break(monkeypa
         return out
 
     monkeypatch.setattr(FastPath, "keeps_rolling_in_cell", both)
-    runs = [tfe.Simulation(PAPER, r0=1, far=tfe.ClosedWall(at=-2))]
+    if mode == "exact":
+        runs = [tfe.Simulation(PAPER, r0=1, far=tfe.ClosedWall(at=-2))]
+    else:
+        runs = [tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, far=tfe.ClosedWall(at=-2.0))]
     for seed in CELL_SEEDS:
-        scen = scenario(seed, tfe)
+        scen = scenario(seed, tfe) if mode == "exact" else floated(scenario(seed, tfe))
         runs.append(tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"]))
     for sim in runs:
         sim.run_events(120)

@@ -15,8 +15,8 @@ without rescanning the ground ahead. r is linear along the only break, which cro
 the paper's configuration it is r0 > 0 at the wall and 0 at the front (docs/model.md §3.2), so no
 interior zero is possible. A closed cell's break may carry a step of h or a jump of r, so after
 each reflection the fast path checks r along the new break to its arrival
-(``FastPath.keeps_rolling_in_cell``: in exact arithmetic by the jump of r across it,
-``laws.cell_break_keeps_rolling``) and otherwise hands the run back to the queue. The front's law
+(``FastPath.keeps_rolling_in_cell``: by the jump of r across it, ``laws.cell_break_keeps_rolling``)
+and otherwise hands the run back to the queue. The front's law
 is written out here in its deficit form; in the cell, the wall and the closed wall reflect a
 break by their own handlers (``InflowWall.fire``, ``ClosedWallBoundary.fire``).
 
@@ -167,18 +167,24 @@ class FastPath:
         return t, x, kind, sigma, True
 
     def keeps_rolling_in_cell(self, state, z, t) -> bool:
-        """``positive_in_flight`` for the zone of a closed cell, under its constant inflow. In exact
-        arithmetic the jump of r across the one break in flight decides alone, by the laws the
-        two walls hold (``laws.cell_break_keeps_rolling``, docs/model.md §3.5); in float mode r is
-        read along it, with its rounding."""
+        """``positive_in_flight`` for the zone of a closed cell, under its constant inflow: the
+        jump of r across the one break in flight decides, by the laws the two walls hold
+        (``laws.cell_break_keeps_rolling``, docs/model.md §3.5). In float mode it decides alone
+        only when the jump lies beyond the rounding of r (at the wall, where h is highest in the
+        cell) from both ends of the law's range; otherwise r is read along the break, with its
+        rounding (``positive_in_flight``)."""
         up, down = z.up, z.down
+        if len(up.breaks) + len(down.breaks) != 1:
+            return False
         m = state.model
-        if not state.policy.exact or len(up.breaks) + len(down.breaks) != 1:
-            return self.positive_in_flight(state, z, t)
-        self.due = self.next_event(state)
+        self.due = due = self.next_event(state)
         # h is continuous across a downhill break, R across an uphill one
         r_jump = laws.rolling_jump_across_step(m, up.jump(0)) if up.breaks else down.jump(0)
-        return laws.cell_break_keeps_rolling(m, r_jump, self.r0)
+        if state.policy.exact:
+            return laws.cell_break_keeps_rolling(m, r_jump, self.r0)
+        if laws.cell_break_keeps_rolling(m, r_jump, self.r0, state.r_slack(z.h_at(m, m.zero, t, -1), due[0])):
+            return True
+        return self.positive_in_flight(state, z, t)
 
     def positive_in_flight(self, state, z, t) -> bool:
         """True when one break is in flight and r on each side of it stays above 0 until it

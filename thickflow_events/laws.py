@@ -557,17 +557,19 @@ def closed_wall_holds(model, excess) -> bool:
     return excess >= -model.policy.threshold(model.k_theta)
 
 
-def cell_break_keeps_rolling(model, r_jump, r0) -> bool:
+def cell_break_keeps_rolling(model, r_jump, r0, rounding=0) -> bool:
     """True when r stays above 0 along the one break in flight in a closed cell, from the wall it
     leaves to the wall it reaches (where it may fall to 0): ``0 <= [r] < r0``, with ``[r]`` the
-    jump of r across the break (its upper side less its lower) and r0 the constant inflow.
+    jump of r across the break (its upper side less its lower) and r0 the constant inflow; in
+    float mode, beyond ``rounding`` (that of r) from both ends of that range.
 
     r is linear along the break at one rate on both sides (docs/model.md §2). On the side of the
     inflow wall r = r0, on that of the closed wall r = 0 (§3.5), and the jump is carried unchanged:
     the break's two sides run from r0 - [r] and r0 (a downhill break) to 0 and [r], or from 0 and
     [r] (an uphill one) to r0 - [r] and r0. The lower side decides."""
-    zero = model.zero
-    return zero <= r_jump < r0
+    if not rounding:
+        return model.zero <= r_jump < r0
+    return rounding <= r_jump < r0 - rounding
 
 
 def cell_period(model, L):
