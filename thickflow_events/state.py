@@ -163,7 +163,7 @@ class RunState:
         slope, width = g.piece_left(x)
         m, pol = self.model, self.policy
         rounding = pol.slope_rounding(h, width)
-        above = pol.slope_rounding(laws.height_magnitude(m, h, t), width)
+        above = rounding if pol.exact else pol.slope_rounding(laws.height_magnitude(m, h, t), width)
         return h, laws.static_slope(m, slope, rounding, above), nxt, rounding
 
     def clip_trail(self, tail, low) -> None:
