@@ -220,7 +220,11 @@ def test_the_cell_law_of_r_in_flight_agrees_with_r_read_along_the_break(monkeypa
     if mode == "exact":
         runs = [tfe.Simulation(PAPER, r0=1, far=tfe.ClosedWall(at=-2))]
     else:
-        runs = [tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, far=tfe.ClosedWall(at=-2.0))]
+        # the second cell: a pile 1e-8 below repose, whose reflected step puts h higher at the
+        # closed wall than at the inflow wall; r's rounding is read where r is, at the break
+        runs = [tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, far=tfe.ClosedWall(at=-2.0)),
+                tfe.Simulation(tfe.ThickFlow(0.3, 1.0, 0.5), r0=1.0, pile=[(-1.0, 0.0), (0.0, 0.5 * (1 - 1e-8))],
+                               far=tfe.ClosedWall(at=-1.0))]
     for seed in CELL_SEEDS:
         scen = scenario(seed, tfe) if mode == "exact" else floated(scenario(seed, tfe))
         runs.append(tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"]))

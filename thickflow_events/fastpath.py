@@ -170,19 +170,23 @@ class FastPath:
         """``positive_in_flight`` for the zone of a closed cell, under its constant inflow: the
         jump of r across the one break in flight decides, by the laws the two walls hold
         (``laws.cell_break_keeps_rolling``, docs/model.md §3.5). In float mode it decides alone
-        only when the jump lies beyond the rounding of r (at the wall, where h is highest in the
-        cell) from both ends of the law's range; otherwise r is read along the break, with its
-        rounding (``positive_in_flight``)."""
+        only when the jump lies beyond the rounding of r from both ends of the law's range, the
+        rounding ``positive_in_flight`` reads r to (at the break, on its side of higher h, at the
+        arrival); otherwise r is read along the break (``positive_in_flight``)."""
         up, down = z.up, z.down
         if len(up.breaks) + len(down.breaks) != 1:
             return False
         m = state.model
         self.due = due = self.next_event(state)
+        fam = up if up.breaks else down
+        q = fam.breaks[0]
+        left, right = fam.value(0, q), fam.value(1, q)
         # h is continuous across a downhill break, R across an uphill one
-        r_jump = laws.rolling_jump_across_step(m, up.jump(0)) if up.breaks else down.jump(0)
+        r_jump = laws.rolling_jump_across_step(m, right - left) if fam is up else right - left
         if state.policy.exact:
             return laws.cell_break_keeps_rolling(m, r_jump, self.r0)
-        if laws.cell_break_keeps_rolling(m, r_jump, self.r0, state.r_slack(z.h_at(m, m.zero, t, -1), due[0])):
+        h = laws.height_from_invariant(m, max(left, right), t) if fam is up else z.h_at(m, fam.x_of(q, t), t, 0)
+        if laws.cell_break_keeps_rolling(m, r_jump, self.r0, state.r_slack(h, due[0])):
             return True
         return self.positive_in_flight(state, z, t)
 

@@ -128,7 +128,7 @@ def downhill_speed(model):
 
 def uphill_invariant(model, h, t):
     """The value ``w = h - v_u theta_f t`` carried unchanged along an uphill line (docs/model.md §2)."""
-    return h - model.v_u * model.theta_f * t
+    return h - model.vu_theta * t
 
 
 def downhill_invariant(model, r, h, t):
@@ -138,7 +138,7 @@ def downhill_invariant(model, r, h, t):
 
 def height_from_invariant(model, w, t):
     """Static height from the uphill invariant: ``h = w + v_u theta_f t`` (docs/model.md §2)."""
-    return w + model.v_u * model.theta_f * t
+    return w + model.vu_theta * t
 
 
 def downhill_value(model, u, t):
@@ -585,7 +585,7 @@ def inflow_mass(model, r0_integral):
 def height_magnitude(model, h, t):
     """The size of the terms of ``h = w + v_u theta_f t``, which sets the rounding of a height that
     a zone computed by time t, in floats: ``|h| + |v_u theta_f t|``."""
-    return abs(h) + abs(model.v_u * model.theta_f * t)
+    return abs(h) + abs(model.vu_theta * t)
 
 
 def rolling_magnitude(model, h, t):
