@@ -310,3 +310,22 @@ def test_a_ramp_birth_whose_ground_changes_at_its_instant_is_born_again_not_refl
     assert _events_at(sim, stop) == ["pouring_stopped"]
     front = sim.state.zones[-1].lower
     assert front.ahead == 0 and front.speed == laws.ramp_birth_front_speed(model, a, F(0))
+
+
+def test_an_edge_read_again_at_one_time_keeps_its_place_until_it_is_moved():
+    """``Boundary.x`` keeps the place it last computed for the same time and anchor objects: the
+    same value (not a stale one) after each way an edge moves, re-anchoring, a new speed set in
+    place, or a new time; in float mode it computes the place each time."""
+    f = boundaries.Front(Regime.B, F(-1), F(2), F(-3, 10))
+    t = F(5)
+    assert f.x(t) == F(-19, 10) and f.x(t) is f.x(t)              # kept: the same object
+    f.anchor(F(-2), F(5), F(-1, 2))
+    assert f.x(t) == F(-2) and f.x(F(7)) == F(-3)
+    f.speed = F(-1, 4)                                            # set in place, as a loader does
+    assert f.x(F(7)) == F(-5, 2)
+    f.x0, f.t0 = F(-4), F(6)
+    assert f.x(F(7)) == F(-17, 4)
+    g = boundaries.Front(Regime.B, -1.0, 2.0, -0.3)
+    assert g.x(5.0) == -1.0 - 0.3 * 3.0
+    g.speed = -0.5
+    assert g.x(5.0) == -2.5

@@ -241,7 +241,7 @@ class Boundary:
     ``due`` is the time of its queued certificate (None when it has none), which the queue keeps.
     """
 
-    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail", "doubt", "due")
+    __slots__ = ("zone", "x0", "t0", "speed", "version", "path", "trail", "doubt", "due", "_seen")
 
     #: the kind of path it leaves in ``boundary_paths()``
     path_kind = ""
@@ -267,6 +267,7 @@ class Boundary:
         self.trail = None
         self.doubt = 0
         self.due = None
+        self._seen = None                 # (t, x0, t0, speed, x): the place last computed
 
     def dependents(self, state):
         """The zones whose certificates look no further than this owner's next event: the zone it
@@ -275,8 +276,19 @@ class Boundary:
         return (z,) if z is not None and (z.lower is self or z.upper is self) else ()
 
     def x(self, t):
-        """Position at time t."""
-        return anchored(self.x0, self.t0, self.speed, t)
+        """Position at time t. With exact numbers the place last computed is kept, and given again
+        for the same objects t, x0, t0 and speed (identical objects have equal values; any new
+        anchor, or a new time, is computed afresh): an event reads its edges' places many times at
+        one t, and a Fraction costs more to compute than to look up (a float does not)."""
+        x0, t0, speed = self.x0, self.t0, self.speed
+        if type(t) is float:
+            return anchored(x0, t0, speed, t)
+        seen = self._seen
+        if seen is not None and seen[0] is t and seen[1] is x0 and seen[2] is t0 and seen[3] is speed:
+            return seen[4]
+        x = anchored(x0, t0, speed, t)
+        self._seen = (t, x0, t0, speed, x)
+        return x
 
     def where(self, t):
         """Where this owner's events happen at time t."""
