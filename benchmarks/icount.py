@@ -4,10 +4,14 @@ of the machine, for comparing two checkouts on a busy or throttled one.
     python benchmarks/icount.py                          # this checkout
     python benchmarks/icount.py --repo /path/a --repo /path/b
     python benchmarks/icount.py --only cell-float,terraces-float
+    python benchmarks/icount.py --repeat 3 --only cell-exact          # the fewest of three runs
 
 Each case is run twice in a fresh ``python`` under ``valgrind --tool=callgrind``, for a short and
 a long number of ``sim.step()`` calls; the difference of the two instruction counts over the
-difference of the event counts is the cost of one event, start-up and imports cancelled out. The
+difference of the event counts is the cost of one event, start-up and imports cancelled out.
+With ``--repeat N`` each run is done N times and the fewest instructions are kept: a run now and
+then counts millions more (10 M in one of three runs of 2,200 events of the fast path), which
+would otherwise move the cost of one event by a few percent. The
 cases are those of ``run.py --only ratios`` (the paper's problem on the fast and the general
 path, a closed cell at x = -2, a pile of 100 terraces), exact (Fractions) and float. The ratio to
 the fast path of the same number type is printed too. Needs valgrind (Debian's ``valgrind``).
@@ -71,7 +75,12 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repo", action="append", help="checkout to measure (repeatable; default: this one)")
     ap.add_argument("--only", help="comma-separated cases: " + ", ".join(CASES))
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs of each count; the fewest instructions are kept (default 1)")
     args = ap.parse_args(argv)
+    if args.repeat < 1:
+        print(f"--repeat: {args.repeat} is not a number of runs; give 1 or more", file=sys.stderr)
+        return 2
     if shutil.which("valgrind") is None:
         print("valgrind is not installed (Debian: apt install valgrind)", file=sys.stderr)
         return 2
@@ -89,7 +98,8 @@ def main(argv=None) -> int:
         per = {}
         for case in cases:
             short, long = CASES[case]
-            per[case] = (instructions(repo, case, long) - instructions(repo, case, short)) / (long - short)
+            low = min(instructions(repo, case, long) for _ in range(args.repeat))
+            per[case] = (low - min(instructions(repo, case, short) for _ in range(args.repeat))) / (long - short)
             ref = per.get("fast-" + case.rsplit("-", 1)[1])
             ratio = f"  x{per[case] / ref:.2f} the fast path" if ref else ""
             print(f"  {case:16s} {per[case] / 1e3:9.1f} k instructions/event{ratio}", flush=True)
