@@ -495,9 +495,8 @@ class Simulation:
             mine = rebuilt.pop(id(owner), None)
             if mine is not None and mine[1] is kind:
                 # float mode: a time the run certified earlier and the state's own agree to the
-                # rounding of times, or to the certificate's doubt (a time at which r falls to 0 is
-                # known only to r's rounding over its rate; 0 in exact mode)
-                if not pol.same(mine[0], time, "t") and not abs(mine[0] - time) <= owner.doubt:
+                # rounding of times, or to the certificate's doubt (``policy.same_time``)
+                if not pol.same_time(mine[0], time, owner.doubt):
                     raise ValueError(f"checkpoint queue holds {kind.value} at {time}; the state gives it at {mine[0]}")
                 continue
             # float mode: certificates within rounding of each other, at one instant, may come out

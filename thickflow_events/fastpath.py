@@ -185,7 +185,7 @@ class FastPath:
         r_jump = laws.rolling_jump_across_step(m, right - left) if fam is up else right - left
         if state.policy.exact:
             return laws.cell_break_keeps_rolling(m, r_jump, self.r0)
-        h = laws.height_from_invariant(m, max(left, right), t) if fam is up else z.h_at(m, fam.x_of(q, t), t, 0)
+        h = z.h_at_break(m, fam, 0, t)
         if laws.cell_break_keeps_rolling(m, r_jump, self.r0, state.r_slack(h, due[0])):
             return True
         return self.positive_in_flight(state, z, t)

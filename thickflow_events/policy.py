@@ -144,6 +144,10 @@ class ExactPolicy:
         """``a == b`` (a time known to its ``doubt`` is exact here)."""
         return a == b
 
+    def same_time(self, a, b, doubt) -> bool:
+        """``a == b`` (a certificate's ``doubt`` is 0 here)."""
+        return a == b
+
     def same_slope(self, a, b) -> bool:
         """``a == b``."""
         return a == b
@@ -288,6 +292,12 @@ class FloatPolicy:
         to the distance it moves in ``doubt``, the rounding of the time it is at them (a
         certificate's doubt)."""
         return abs(a - b) <= self.slack("x", a) or abs(a - b) <= abs(speed) * doubt
+
+    def same_time(self, a, b, doubt) -> bool:
+        """True when two times of one event agree to the rounding of times, or to ``doubt``, the
+        rounding of the time its certificate computed (a time at which r falls to 0 is known only
+        to r's rounding over its rate)."""
+        return abs(a - b) <= self.slack("t", a) or abs(a - b) <= doubt
 
     def same_slope(self, a, b) -> bool:
         """True when two slopes differ by a few ulps only (the same emission, not a new break)."""

@@ -110,20 +110,29 @@ class Zone:
         rate is read off the offsets as ``_rates_ahead`` reads them (``policy.repose_offset``)."""
         q = fam.breaks[n]
         x = fam.x_of(q, t)
-        if fam is self.up:                  # h is w + v_u theta_f t: the higher w, the higher h
-            down, up = self.down, self.up
+        h = self.h_at_break(model, fam, n, t)
+        if fam is self.up:
+            down = self.down
             qd = down.q_of(x, t)
             k = down.index_right(qd)
-            h = laws.height_from_invariant(model, max(up.value(n, q), up.value(n + 1, q)), t)
             r = laws.rolling_thickness(model, self.R_on(model, qd, t, k), h)
             return r, laws.rolling_rate_on_uphill(model, policy.repose_offset(down.offset(k))), h
         up, down = self.up, self.down       # R is u - c t: the lower u, the lower R
-        qu = up.q_of(x, t)
-        k = up.index_left(qu)
-        h = self.h_on(model, qu, t, k)
+        k = up.index_left(up.q_of(x, t))
         R = laws.downhill_value(model, min(down.value(n, q), down.value(n + 1, q)), t)
         return (laws.rolling_thickness(model, R, h),
                 laws.rolling_rate_on_downhill(model, policy.repose_offset(up.offset(k))), h)
+
+    def h_at_break(self, model, fam, n, t):
+        """h at break n of ``fam`` (one of the zone's families) at time t, as ``r_along`` reads it:
+        at an uphill break the higher of its two sides (h is w + v_u theta_f t: the higher w, the
+        higher h), at a downhill one from the uphill segment there."""
+        q = fam.breaks[n]
+        up = self.up
+        if fam is up:
+            return laws.height_from_invariant(model, max(up.value(n, q), up.value(n + 1, q)), t)
+        qu = up.q_of(fam.x_of(q, t), t)
+        return self.h_on(model, qu, t, up.index_left(qu))
 
     def interval(self, t):
         """``(x_low, x_high)`` now."""
