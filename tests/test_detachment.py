@@ -211,17 +211,75 @@ def test_a_table_of_rates_with_a_wrong_sign_is_caught():
     assert rates != [laws.rolling_rate_on_downhill(m, -z.up.offset(n)) for n in range(len(z.up.segments))]
 
 
-def test_a_kept_bound_that_the_change_cannot_lower_gives_the_same_events(pruned, monkeypatch):
-    """Exact runs: cutting every kept bound back at a change of the other family ahead of it (as
-    if each change brought a faster fall of r, ``Zone._changed_ahead`` None) gives the same events
-    as keeping those whose fall the change does not beat."""
-    monkeypatch.setattr(Zone, "_changed_ahead", lambda self, m, pol, side, changed: None)
-    assert {seed: events(seed) for seed in SEEDS} == pruned
+COMPOSE = Zone.__dict__["_compose"].__func__
+
+#: Float fuzz seeds whose runs part from the right events when a bound carried over a change of
+#: the other family forgets the drops of r the change brings.
+FLOAT_SEEDS = [98, 135, 165, 219]
+
+
+def float_events(seed):
+    """The float run of a fuzz scenario, as ``events`` gives the exact one."""
+    scen = fuzzgen.floated(fuzzgen.scenario(seed, tfe))
+    sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
+    out = []
+    try:
+        for _ in range(EVENTS):
+            t = sim.next_event_time()
+            if t is None or t > scen["horizon"]:
+                break
+            e = sim.step()
+            out.append((e.kind, e.time, e.x, e.emitted))
+    except tfe.UnsupportedRegimeError as exc:
+        out.append(str(exc))
+    return out
+
+
+def with_compose(monkeypatch, compose):
+    """The exact runs of SEEDS and the float runs of FLOAT_SEEDS with ``compose`` in place of the
+    zone's carrying of a kept bound over a change of the other family."""
+    monkeypatch.setattr(Zone, "_compose", classmethod(compose))
+    try:
+        return {seed: events(seed) for seed in SEEDS}, {seed: float_events(seed) for seed in FLOAT_SEEDS}
+    finally:
+        monkeypatch.setattr(Zone, "_compose", classmethod(COMPOSE))
+
+
+@pytest.fixture(scope="module")
+def carried(pruned):
+    return pruned, {seed: float_events(seed) for seed in FLOAT_SEEDS}
+
+
+def test_carrying_a_bound_over_a_change_gives_the_events_of_reading_r_again(carried, monkeypatch):
+    """Exact and float runs: a zone that reads r again at a break whenever the other family
+    changes ahead of it (no bound carried over) gives the same events as one that carries the
+    bound over (``Zone._compose``)."""
+    def read_again(cls, pol, t, fall, line, worst, dropped):
+        return False, fall, None
+    assert with_compose(monkeypatch, read_again) == carried
+
+
+def test_a_bound_carried_over_without_the_new_fall_is_caught(carried, monkeypatch):
+    """Negative control: carrying a bound over at the fall it had, not the faster fall the change
+    brings, skips breaks that do reach 0 first (exact runs)."""
+    def old_fall(cls, pol, t, fall, line, worst, dropped):
+        return COMPOSE(cls, pol, t, fall, line, fall, dropped)
+    wrong = with_compose(monkeypatch, old_fall)[0]
+    assert [s for s in SEEDS if wrong[s] != carried[0][s]]
+
+
+def test_a_bound_carried_over_without_the_new_drops_is_caught(carried, monkeypatch):
+    """Negative control: carrying a bound over without the drops of r at the crossings the change
+    brings skips breaks that do reach 0 first (float runs)."""
+    def no_drops(cls, pol, t, fall, line, worst, dropped):
+        return COMPOSE(cls, pol, t, fall, line, worst, 0 * dropped)
+    wrong = with_compose(monkeypatch, no_drops)[1]
+    assert [s for s in FLOAT_SEEDS if wrong[s] != carried[1][s]]
 
 
 def test_a_bound_kept_past_a_faster_fall_is_caught(pruned, monkeypatch):
     """Negative control: a kept bound that is kept whatever the part that changed holds (as if
-    it held no fall of r at all) skips breaks that do reach 0 first."""
-    monkeypatch.setattr(Zone, "_changed_ahead", lambda self, m, pol, side, changed: float("inf"))
+    it held no fall and no drop of r at all) skips breaks that do reach 0 first."""
+    monkeypatch.setattr(Zone, "_changed_ahead", lambda self, m, pol, side, changed: (float("inf"), 0))
     wrong = {seed: events(seed) for seed in SEEDS}
     assert [s for s in SEEDS if wrong[s] != pruned[s]]

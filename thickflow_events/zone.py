@@ -27,7 +27,7 @@ from .kinematics import decay_time, meeting_time, positions
 
 __all__ = ["Zone"]
 
-_UNKNOWN = (False, None)          # no bound kept for a break: compute one
+_UNKNOWN = (False, None, None)    # no bound kept for a break: compute one
 _UNREAD = object()                # a value not read yet
 
 
@@ -221,8 +221,10 @@ class Zone:
         Each break carries a lower bound of its zero time (``_bound``): r, less every drop of r at
         a crossing still ahead of it, falling at the fastest rate ahead of it. The bound holds for
         the other family as it stands, its end segment extended; it is kept from one certificate to
-        the next, and recomputed only once the break could have reached a part of
-        the other family that changed since, or once it lies in the past. Breaks are followed in
+        the next. When the other family changes where the break is still to go, with a faster fall
+        or a new drop of r, the bound is carried over the change (``_compose``), or, when it is not
+        a line, cut back to the time the break reaches the part that changed (``_cut_back``). It
+        is recomputed only once it lies in the past. Breaks are followed in
         the order of their bounds, and a break whose bound lies after the best zero found so far,
         after the zone's horizon, or after it leaves the zone, is not followed at all. Runtime
         complexity: O(n_u + n_d) for the bounds kept, O(n_u + n_d) more when one is recomputed,
@@ -251,9 +253,9 @@ class Zone:
         for fam, side, xs, kept, new, changed, other in ((down, 0, dx, kept_d, new_d, up_low, up),
                                                          (up, 1, ux, kept_u, new_u, down_high, down)):
             speed, order, other_speed = fam.speed, nd * side, other.speed
-            # the lowest rate of r in the part of the other family that changed (None: a drop of r
-            # is new there), read once a kept bound needs it: a kept bound whose fall is no faster,
-            # with no new drop, still holds
+            # the lowest rate of r in the part of the other family that changed, and the drops of r
+            # there, read once a kept bound needs them: a kept bound whose fall is no faster, with
+            # no new drop, still holds
             worst = _UNREAD
             # the closing speeds of the edges that come toward the family's breaks (None: never)
             from_lo = lo_s - speed if lo_s > speed else None
@@ -273,21 +275,27 @@ class Zone:
                     end = None
                 if end is not None and end <= t:
                     continue                  # it meets an edge now: its r is that edge's to read
-                # the bound kept holds until the break reaches the part of the other family that
-                # changed since (``changed``), and no later, unless that part has no faster fall
-                # of r and no new drop; one in the past is recomputed
-                low, fall = kept.get(q, _UNKNOWN)
+                # the bound kept holds unless the part of the other family that changed since
+                # (beyond ``changed``) has a faster fall of r or a new drop: then it is carried over
+                # the change (a line), or held only until the break reaches that part; one in the
+                # past is recomputed
+                low, fall, line = kept.get(q, _UNKNOWN)
                 if low is not False and changed is not None:
                     if worst is _UNREAD:
-                        worst = self._changed_ahead(m, pol, side, changed)
-                    if worst is None or worst < fall:
-                        low = self._cut_back(low, q, speed, changed, other_speed, zero, slack)
+                        worst, dropped = self._changed_ahead(m, pol, side, changed)
+                    if dropped < zero or worst < fall:
+                        if line is not None:
+                            low, fall, line = self._compose(pol, t, fall, line, worst, dropped)
+                        else:
+                            low = self._cut_back(low, q, speed, changed, other_speed, zero, slack)
                 if low is False or (low is not None and low < t):
                     table = tables[side] or self._rates_ahead(m, pol, side, tables)
                     r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
                     fall = table[2][k]
-                    low = self._bound(pol, t, r + table[3][k], fall, magnitude)
-                new[q] = (low, fall)
+                    floor = r + table[3][k]
+                    low = self._bound(pol, t, floor, fall, magnitude)
+                    line = (t, floor, magnitude) if floor > 0 else None
+                new[q] = (low, fall, line)
                 if low is not None and (end is None or low < end) and (limit is None or low <= limit):
                     candidates.append((low, order + n, end, fam, q, closing))
         self._bounds = (new_d, new_u)
@@ -338,25 +346,45 @@ class Zone:
             reach -= slack("t", reach)
         return reach if low is None or reach < low else low
 
+    @classmethod
+    def _compose(cls, pol, t, fall, line, worst, dropped):
+        """A kept bound carried over a change of the other family, without reading r again.
+
+        ``line = (ta, floor, magnitude)`` says that r along the break, less every drop ahead of it
+        at ``ta``, was ``floor`` (> 0) then, falling no faster than ``fall``. The change's rates
+        ahead are no lower than ``worst`` and its crossings drop r by ``dropped`` (<= 0) in all. So
+        r now, less every drop still ahead, is at least ``floor + fall (t - ta) + dropped``, and it
+        falls no faster than the lower of ``fall`` and ``worst`` from now on. In float mode the
+        floor is lowered by the rounding of r each time it is carried over.
+        Returns the new ``(low, fall, line)``; low is False (read r again) when that floor is not
+        above 0.
+        """
+        ta, floor, magnitude = line
+        floor = floor + fall * (t - ta) + dropped - pol.r_rounding(magnitude)
+        if worst < fall:
+            fall = worst
+        if not floor > 0:
+            return False, fall, None
+        return cls._bound(pol, t, floor, fall, magnitude), fall, (t, floor, magnitude)
+
     def _changed_ahead(self, m, pol, side, changed):
-        """The lowest rate of r, along the breaks of one family (side 0: downhill, 1: uphill), in
-        the part of the other family beyond coordinate ``changed`` that changed since the last
-        certificate (``Family.take_changes``); None when a drop of r lies there too (a crossing
-        of a break there that lowers r). Read as ``_rates_ahead`` reads them."""
+        """``(worst, dropped)``: the lowest rate of r, along the breaks of one family (side 0:
+        downhill, 1: uphill), in the part of the other family beyond coordinate ``changed`` that
+        changed since the last certificate (``Family.take_changes``), and the sum of the drops of
+        r at the crossings of the breaks there (0 when none lowers r). Read as ``_rates_ahead``
+        reads them."""
         ro = pol.repose_offset
         zero = m.zero
         if side == 0:                    # below ``changed`` in the uphill family
             up = self.up
             i, j = up.index_left(changed), up.index_right(changed)
             jumps = [up.jump(b) for b in range(j)]
-            if jumps and any(d < zero for d in laws.rolling_jumps_down_steps(m, jumps)):
-                return None
-            return min(laws.rolling_rate_on_downhill(m, ro(up.offset(s))) for s in range(i + 1))
+            dropped = sum((d for d in laws.rolling_jumps_down_steps(m, jumps) if d < zero), zero) if jumps else zero
+            return min(laws.rolling_rate_on_downhill(m, ro(up.offset(s))) for s in range(i + 1)), dropped
         down = self.down                 # above ``changed`` in the downhill family
         i, j = down.index_right(changed), down.index_left(changed)
-        if any(down.jump(b) < zero for b in range(j, len(down.breaks))):
-            return None
-        return min(laws.rolling_rate_on_uphill(m, ro(down.offset(s))) for s in range(i, len(down.segments)))
+        dropped = sum((d for d in (down.jump(b) for b in range(j, len(down.breaks))) if d < zero), zero)
+        return min(laws.rolling_rate_on_uphill(m, ro(down.offset(s))) for s in range(i, len(down.segments))), dropped
 
     def _rates_ahead(self, m, pol, side, tables):
         """The rates of r along the breaks of one family (side 0: downhill, 1: uphill), by the
