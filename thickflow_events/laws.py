@@ -282,6 +282,18 @@ def rolling_rate_on_uphill(model, excess):
     return (model.v + model.v_u) * excess
 
 
+def rolling_rates_on_downhill(model, deficits) -> list:
+    """``rolling_rate_on_downhill`` of each deficit, as a list (one call for a whole family): the
+    law is linear in the deficit, so its rate per unit deficit, read off the law, times each."""
+    return list(map(mul, repeat(rolling_rate_on_downhill(model, 1)), deficits))
+
+
+def rolling_rates_on_uphill(model, excesses) -> list:
+    """``rolling_rate_on_uphill`` of each excess, as a list (one call for a whole family): the
+    law is linear in the excess, so its rate per unit excess, read off the law, times each."""
+    return list(map(mul, repeat(rolling_rate_on_uphill(model, 1)), excesses))
+
+
 # --- The same laws in deficit form, for long float runs -------------------------------------------
 # Late in a run h_x -> theta_f and R_x -> k theta_f; the differences carry the physics. Written in
 # the differences, the laws above lose nothing to cancellation in floats (and are identical in

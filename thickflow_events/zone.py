@@ -400,8 +400,7 @@ class Zone:
         ro = pol.repose_offsets
         if side == 0:
             up = self.up
-            rate_of = laws.rolling_rate_on_downhill
-            rate = [rate_of(m, o) for o in ro(up.offsets())]
+            rate = laws.rolling_rates_on_downhill(m, ro(up.offsets()))
             jump = up.jumps()
             if jump:                                # (no call when there is no break)
                 jump = laws.rolling_jumps_down_steps(m, jump)
@@ -409,8 +408,7 @@ class Zone:
             step = -1
         else:
             down = self.down
-            rate_of = laws.rolling_rate_on_uphill
-            rate = [rate_of(m, o) for o in ro(down.offsets())]
+            rate = laws.rolling_rates_on_uphill(m, ro(down.offsets()))
             jump = down.jumps()
             ahead = range(len(rate) - 2, -1, -1)    # from the highest segment down: segment n, the break above it
             step = 0
