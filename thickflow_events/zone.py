@@ -224,7 +224,9 @@ class Zone:
         the next. When the other family changes where the break is still to go, with a faster fall
         or a new drop of r, the bound is carried over the change (``_compose``), or, when it is not
         a line, cut back to the time the break reaches the part that changed (``_cut_back``). It
-        is recomputed only once it lies in the past. Breaks are followed in
+        is recomputed only once it lies in the past. A break whose bound lies past the zone's
+        horizon is passed over at once: its place, and when it meets an edge, are not computed.
+        Breaks are followed in
         the order of their bounds, and a break whose bound lies after the best zero found so far,
         after the zone's horizon, or after it leaves the zone, is not followed at all. Runtime
         complexity: O(n_u + n_d) for the bounds kept, O(n_u + n_d) more when one is recomputed,
@@ -248,10 +250,8 @@ class Zone:
         slack = None if pol.exact else pol.slack
         lo_s, hi_s = lo.speed, hi.speed
         new_d, new_u = {}, {}
-        dx = positions(down.breaks, down.speed, t) if down.breaks else []
-        ux = positions(up.breaks, up.speed, t) if up.breaks else []
-        for fam, side, xs, kept, new, changed, other in ((down, 0, dx, kept_d, new_d, up_low, up),
-                                                         (up, 1, ux, kept_u, new_u, down_high, down)):
+        for fam, side, kept, new, changed, other in ((down, 0, kept_d, new_d, up_low, up),
+                                                     (up, 1, kept_u, new_u, down_high, down)):
             speed, order, other_speed = fam.speed, nd * side, other.speed
             # the lowest rate of r in the part of the other family that changed, and the drops of r
             # there, read once a kept bound needs them: a kept bound whose fall is no faster, with
@@ -260,7 +260,24 @@ class Zone:
             # the closing speeds of the edges that come toward the family's breaks (None: never)
             from_lo = lo_s - speed if lo_s > speed else None
             from_hi = speed - hi_s if hi_s < speed else None
-            for n, (q, x) in enumerate(zip(fam.breaks, xs)):
+            step = speed * t                  # a break's place is q + step (``kinematics.positions``)
+            for n, q in enumerate(fam.breaks):
+                # the bound kept holds unless the part of the other family that changed since
+                # (beyond ``changed``) has a faster fall of r or a new drop: then it is carried over
+                # the change (a line), or held only until the break reaches that part
+                low, fall, line = kept.get(q, _UNKNOWN)
+                if low is not False and changed is not None:
+                    if worst is _UNREAD:
+                        worst, dropped = self._changed_ahead(m, pol, side, changed)
+                    if dropped < zero or worst < fall:
+                        if line is not None:
+                            low, fall, line = self._compose(pol, t, fall, line, worst, dropped)
+                        else:
+                            low = self._cut_back(low, q, speed, changed, other_speed, zero, slack)
+                if low is not False and (low is None or (limit is not None and low > limit and not low < t)):
+                    new[q] = (low, fall, line)    # it holds, and lies past the horizon: nothing to do now
+                    continue
+                x = q + step
                 # when the break meets an edge that comes toward it (None: never)
                 closing = None
                 if from_lo is not None:
@@ -275,20 +292,7 @@ class Zone:
                     end = None
                 if end is not None and end <= t:
                     continue                  # it meets an edge now: its r is that edge's to read
-                # the bound kept holds unless the part of the other family that changed since
-                # (beyond ``changed``) has a faster fall of r or a new drop: then it is carried over
-                # the change (a line), or held only until the break reaches that part; one in the
-                # past is recomputed
-                low, fall, line = kept.get(q, _UNKNOWN)
-                if low is not False and changed is not None:
-                    if worst is _UNREAD:
-                        worst, dropped = self._changed_ahead(m, pol, side, changed)
-                    if dropped < zero or worst < fall:
-                        if line is not None:
-                            low, fall, line = self._compose(pol, t, fall, line, worst, dropped)
-                        else:
-                            low = self._cut_back(low, q, speed, changed, other_speed, zero, slack)
-                if low is False or (low is not None and low < t):
+                if low is False or low < t:   # none kept, or one in the past: recompute it
                     table = tables[side] or self._rates_ahead(m, pol, side, tables)
                     r, magnitude, k = fresh[order + n] = self._r_now(m, pol, side, n, q, x, t)
                     fall = table[2][k]
@@ -301,6 +305,8 @@ class Zone:
         self._bounds = (new_d, new_u)
         if not candidates:
             return None
+        dx = positions(down.breaks, down.speed, t) if down.breaks else []
+        ux = positions(up.breaks, up.speed, t) if up.breaks else []
         candidates.sort(key=lambda c: c[0])
         best = None
         gap = up.speed - down.speed                           # closing speed v_u + v
