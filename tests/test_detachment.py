@@ -22,9 +22,12 @@ BOUND = Zone.__dict__["_bound"].__func__
 TAKE_CHANGES = Family.take_changes
 
 
-def events(seed):
-    """The exact run of a fuzz scenario: its events, then the refusal that ended it, if any."""
+def events(seed, floats=False):
+    """The exact run of a fuzz scenario (the float run with ``floats``): its events, then the
+    refusal that ended it, if any."""
     scen = fuzzgen.scenario(seed, tfe)
+    if floats:
+        scen = fuzzgen.floated(scen)
     sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
     out = []
     try:
@@ -218,36 +221,19 @@ COMPOSE = Zone.__dict__["_compose"].__func__
 FLOAT_SEEDS = [98, 135, 165, 219]
 
 
-def float_events(seed):
-    """The float run of a fuzz scenario, as ``events`` gives the exact one."""
-    scen = fuzzgen.floated(fuzzgen.scenario(seed, tfe))
-    sim = tfe.Simulation(tfe.ThickFlow(*scen["model"]), **scen["kwargs"])
-    out = []
-    try:
-        for _ in range(EVENTS):
-            t = sim.next_event_time()
-            if t is None or t > scen["horizon"]:
-                break
-            e = sim.step()
-            out.append((e.kind, e.time, e.x, e.emitted))
-    except tfe.UnsupportedRegimeError as exc:
-        out.append(str(exc))
-    return out
-
-
 def with_compose(monkeypatch, compose):
     """The exact runs of SEEDS and the float runs of FLOAT_SEEDS with ``compose`` in place of the
     zone's carrying of a kept bound over a change of the other family."""
     monkeypatch.setattr(Zone, "_compose", classmethod(compose))
     try:
-        return {seed: events(seed) for seed in SEEDS}, {seed: float_events(seed) for seed in FLOAT_SEEDS}
+        return {seed: events(seed) for seed in SEEDS}, {seed: events(seed, floats=True) for seed in FLOAT_SEEDS}
     finally:
         monkeypatch.setattr(Zone, "_compose", classmethod(COMPOSE))
 
 
 @pytest.fixture(scope="module")
 def carried(pruned):
-    return pruned, {seed: float_events(seed) for seed in FLOAT_SEEDS}
+    return pruned, {seed: events(seed, floats=True) for seed in FLOAT_SEEDS}
 
 
 def test_carrying_a_bound_over_a_change_gives_the_events_of_reading_r_again(carried, monkeypatch):
