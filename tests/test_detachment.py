@@ -245,6 +245,19 @@ def test_carrying_a_bound_over_a_change_gives_the_events_of_reading_r_again(carr
     assert with_compose(monkeypatch, read_again) == carried
 
 
+def test_a_change_with_no_faster_fall_and_no_drop_leaves_the_bound_as_it_is(carried, monkeypatch):
+    """Exact and float runs: reading r again at every change of the other family ahead of a break,
+    whatever the change holds (as if each brought a new drop), gives the same events as leaving
+    the bound as it is when the change brings no faster fall of r and no new drop."""
+    changed_ahead = Zone._changed_ahead
+    monkeypatch.setattr(Zone, "_changed_ahead",
+                        lambda self, m, pol, side, changed: (changed_ahead(self, m, pol, side, changed)[0], -1))
+
+    def read_again(cls, pol, t, fall, line, worst, dropped):
+        return False, fall, None
+    assert with_compose(monkeypatch, read_again) == carried
+
+
 def test_a_bound_carried_over_without_the_new_fall_is_caught(carried, monkeypatch):
     """Negative control: carrying a bound over at the fall it had, not the faster fall the change
     brings, skips breaks that do reach 0 first (exact runs)."""
