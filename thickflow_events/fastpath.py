@@ -179,10 +179,8 @@ class FastPath:
         m = state.model
         self.due = due = self.next_event(state)
         fam = up if up.breaks else down
-        q = fam.breaks[0]
-        left, right = fam.value(0, q), fam.value(1, q)
         # h is continuous across a downhill break, R across an uphill one
-        r_jump = laws.rolling_jump_across_step(m, right - left) if fam is up else right - left
+        r_jump = laws.rolling_jump_across_step(m, up.jump(0)) if fam is up else down.jump(0)
         if state.policy.exact:
             return laws.cell_break_keeps_rolling(m, r_jump, self.r0)
         h = z.h_at_break(m, fam, 0, t)

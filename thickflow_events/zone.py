@@ -366,7 +366,9 @@ class Zone:
         above 0.
         """
         ta, floor, magnitude = line
-        floor = floor + fall * (t - ta) + dropped - pol.r_rounding(magnitude)
+        floor = floor + fall * (t - ta) + dropped
+        if not pol.exact:
+            floor -= pol.r_rounding(magnitude)
         if worst < fall:
             fall = worst
         if not floor > 0:
